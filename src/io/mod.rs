@@ -1,0 +1,3 @@
+//! Files: atomic writes, HDF5 snapshots.
+pub mod atomic;
+pub mod snapshot;

@@ -1,0 +1,2 @@
+//! Validation: exact solutions and comparators.
+pub mod exact;
