@@ -442,7 +442,10 @@ mod tests {
             parse_quantity("2.7 g/cm^3", Dim::DENSITY).unwrap(),
             2700.0
         ));
-        assert!(close(parse_quantity("90 GPa", Dim::PRESSURE).unwrap(), 90e9));
+        assert!(close(
+            parse_quantity("90 GPa", Dim::PRESSURE).unwrap(),
+            90e9
+        ));
         assert!(close(parse_quantity("1e-3 m", Dim::LENGTH).unwrap(), 1e-3));
         assert!(close(parse_quantity("1e-3", Dim::LENGTH).unwrap(), 1e-3));
         assert!(close(
@@ -461,8 +464,14 @@ mod tests {
             parse_quantity("1 MJ/kg", Dim::SPECIFIC_ENERGY).unwrap(),
             1e6
         ));
-        assert!(close(parse_quantity("-2.5e+2 m", Dim::LENGTH).unwrap(), -250.0));
-        assert!(close(parse_quantity("7km/s", Dim::VELOCITY).unwrap(), 7000.0));
+        assert!(close(
+            parse_quantity("-2.5e+2 m", Dim::LENGTH).unwrap(),
+            -250.0
+        ));
+        assert!(close(
+            parse_quantity("7km/s", Dim::VELOCITY).unwrap(),
+            7000.0
+        ));
     }
 
     #[test]

@@ -1,3 +1,48 @@
-//! Files: atomic writes, HDF5 snapshots.
+//! Files: atomic writes and HDF5 snapshots.
+//!
+//! Every file a run produces goes through [`atomic`], so a reader (or a crash) never sees a
+//! half-written file; [`snapshot`] lays particle fields out in the run's `snapshots.h5`.
+//! Failures are reported as [`IoError`], whose messages always name the file concerned.
+
+use std::path::PathBuf;
+
 pub mod atomic;
 pub mod snapshot;
+
+/// An input/output failure, naming the file it concerns.
+#[derive(Debug, thiserror::Error)]
+pub enum IoError {
+    /// The file (or its temporary sibling) could not be written, synced or renamed.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file being written.
+        path: PathBuf,
+        /// The underlying operating-system error.
+        source: std::io::Error,
+    },
+    /// The file could not be read, or does not have the expected layout.
+    #[error("cannot read {path}: {reason}")]
+    Read {
+        /// The file being read.
+        path: PathBuf,
+        /// What was missing or wrong.
+        reason: String,
+    },
+    /// The HDF5 library refused to encode, decode or edit the file.
+    #[error("HDF5 error in {path}: {reason}")]
+    Hdf5 {
+        /// The HDF5 file concerned.
+        path: PathBuf,
+        /// The library's message.
+        reason: String,
+    },
+    /// The data handed in for writing is inconsistent (e.g. a shape that does not match the
+    /// number of values, or a name HDF5 cannot store); nothing was written.
+    #[error("invalid data for {path}: {reason}")]
+    Invalid {
+        /// The file that was to be written.
+        path: PathBuf,
+        /// What is inconsistent.
+        reason: String,
+    },
+}

@@ -1,0 +1,532 @@
+//! The run's `snapshots.h5`: particle fields at each output time, in a layout h5py reads.
+//!
+//! ```text
+//! /                      attrs: dimension (i64), units = "SI" (str), deck (str)
+//! /output/000000         attrs: time (f64, s), step (u64)
+//!         ├─ id          u64 [N]
+//!         ├─ material    u32 [N]
+//!         ├─ position    f64 [N, D]
+//!         └─ …           any further named field (f64 of any shape, u64, u32, i64)
+//! /output/000001 …
+//! ```
+//!
+//! The module knows nothing of the solver's particle type: a [`Frame`] is a list of named
+//! [`FieldData`], so new fields (stress tensors, damage, fragment ids) need no change here.
+//!
+//! Writing is append-by-copy: the first [`SnapshotWriter::push`] encodes a fresh file; every
+//! later one copies the file to a temporary sibling, adds the new group there with hdf5-pure's
+//! in-place editor and renames the copy over the original ([`atomic::edit_atomic`]). The file on
+//! disk is thus always a complete HDF5 file, no frame is re-encoded, and the writer keeps no
+//! frame in memory.
+
+use std::path::{Path, PathBuf};
+
+use hdf5_pure::{AttrValue, DType, DatasetBuilder, File, FileBuilder};
+
+use super::{atomic, IoError};
+
+/// Name of the group holding one sub-group per output.
+const OUTPUT: &str = "output";
+
+/// The values of one named field for all particles of a frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FieldData {
+    /// Real values in row-major order with their shape, e.g. `[N]`, `[N, D]` or `[N, D, D]`.
+    F64 {
+        /// The values, row-major; `data.len()` must equal the product of `shape`.
+        data: Vec<f64>,
+        /// The dataset's dimensions.
+        shape: Vec<usize>,
+    },
+    /// One unsigned 64-bit integer per particle (e.g. particle ids).
+    U64(Vec<u64>),
+    /// One unsigned 32-bit integer per particle (e.g. material or fragment indices).
+    U32(Vec<u32>),
+    /// One signed 64-bit integer per particle (e.g. fragment ids with −1 for "none").
+    I64(Vec<i64>),
+}
+
+impl FieldData {
+    /// A one-dimensional real field (one value per particle), the common case.
+    pub fn scalar(data: Vec<f64>) -> Self {
+        let shape = vec![data.len()];
+        FieldData::F64 { data, shape }
+    }
+
+    /// The dataset's dimensions as stored in the file.
+    pub fn shape(&self) -> Vec<usize> {
+        match self {
+            FieldData::F64 { shape, .. } => shape.clone(),
+            FieldData::U64(v) => vec![v.len()],
+            FieldData::U32(v) => vec![v.len()],
+            FieldData::I64(v) => vec![v.len()],
+        }
+    }
+
+    /// The number of stored values.
+    pub fn len(&self) -> usize {
+        match self {
+            FieldData::F64 { data, .. } => data.len(),
+            FieldData::U64(v) => v.len(),
+            FieldData::U32(v) => v.len(),
+            FieldData::I64(v) => v.len(),
+        }
+    }
+
+    /// Whether the field holds no values.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// One output: the simulation time, the step number and the particle fields at that instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Simulation time (s).
+    pub time: f64,
+    /// Time-step number at which the frame was taken.
+    pub step: u64,
+    /// Named fields; names must be unique, non-empty and free of `/`.
+    pub fields: Vec<(String, FieldData)>,
+}
+
+impl Frame {
+    /// The field called `name`, if the frame has one.
+    pub fn field(&self, name: &str) -> Option<&FieldData> {
+        self.fields.iter().find(|(n, _)| n == name).map(|(_, f)| f)
+    }
+}
+
+/// The whole content of a snapshot file, as read back by [`read_snapshots`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SnapshotFile {
+    /// Spatial dimension of the run (1, 2 or 3).
+    pub dimension: usize,
+    /// File name of the deck that produced the run.
+    pub deck: String,
+    /// The outputs in file order; each frame's fields are sorted by name.
+    pub frames: Vec<Frame>,
+}
+
+/// Appends frames to a run's `snapshots.h5`, keeping the file complete after every push.
+#[derive(Debug)]
+pub struct SnapshotWriter {
+    path: PathBuf,
+    dimension: usize,
+    deck: String,
+    frames: usize,
+}
+
+impl SnapshotWriter {
+    /// A writer for the file at `path`; nothing is written until the first [`push`](Self::push),
+    /// which replaces any file already there.
+    pub fn new(path: impl Into<PathBuf>, dimension: usize, deck: &str) -> Self {
+        SnapshotWriter {
+            path: path.into(),
+            dimension,
+            deck: deck.to_string(),
+            frames: 0,
+        }
+    }
+
+    /// Adds a frame as group `/output/{index:06}` and atomically replaces the file, so the file on
+    /// disk is always a complete, readable HDF5 file. On error the file keeps its previous frames.
+    pub fn push(&mut self, frame: Frame) -> Result<(), IoError> {
+        validate(&self.path, &frame)?;
+        if self.frames == 0 {
+            let bytes = encode_file(&self.path, self.dimension, &self.deck, &[frame])?;
+            atomic::write_atomic(&self.path, &bytes)?;
+        } else {
+            let group = format!("{OUTPUT}/{}", group_name(self.frames));
+            let path = &self.path;
+            atomic::edit_atomic(path, |tmp| append_frame(path, tmp, &group, &frame))?;
+        }
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// Number of frames written so far.
+    pub fn frames(&self) -> usize {
+        self.frames
+    }
+
+    /// The file being written.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// Encodes a complete snapshot file holding `frames` (used for the first push and by tests).
+pub fn encode_file(
+    path: &Path,
+    dimension: usize,
+    deck: &str,
+    frames: &[Frame],
+) -> Result<Vec<u8>, IoError> {
+    if !(1..=3).contains(&dimension) {
+        return Err(invalid(
+            path,
+            &format!("dimension {dimension} is not 1, 2 or 3"),
+        ));
+    }
+    let dim = dimension as i64;
+    let mut builder = FileBuilder::new();
+    builder.set_attr("dimension", AttrValue::I64(dim));
+    builder.set_attr("units", AttrValue::VarLenString("SI".into()));
+    builder.set_attr("deck", AttrValue::VarLenString(deck.into()));
+    let mut output = builder.create_group(OUTPUT);
+    for (index, frame) in frames.iter().enumerate() {
+        validate(path, frame)?;
+        let mut group = output.create_group(&group_name(index));
+        group.set_attr("time", AttrValue::F64(frame.time));
+        group.set_attr("step", AttrValue::U64(frame.step));
+        for (name, field) in &frame.fields {
+            stage_dataset(group.create_dataset(name), field);
+        }
+        output.add_group(group.finish());
+    }
+    builder.add_group(output.finish());
+    builder.finish().map_err(|e| hdf5(path, e))
+}
+
+/// Adds `frame` as `group` to the HDF5 file at `tmp` (a copy of `path`) in place.
+fn append_frame(path: &Path, tmp: &Path, group: &str, frame: &Frame) -> Result<(), IoError> {
+    let file = File::open_rw(tmp).map_err(|e| hdf5(path, e))?;
+    let handle = file
+        .root()
+        .create_group_with(group, |g| {
+            g.set_attr("time", AttrValue::F64(frame.time));
+            g.set_attr("step", AttrValue::U64(frame.step));
+            for (name, field) in &frame.fields {
+                g.create_dataset(name, |b| stage_dataset(b, field));
+            }
+        })
+        .map_err(|e| hdf5(path, e))?;
+    drop(handle);
+    file.close().map_err(|e| hdf5(path, e))
+}
+
+/// Gives `builder` the values and shape of `field`.
+fn stage_dataset(builder: &mut DatasetBuilder, field: &FieldData) {
+    let shape: Vec<u64> = field.shape().iter().map(|&n| n as u64).collect();
+    match field {
+        FieldData::F64 { data, .. } => builder.with_f64_data(data),
+        FieldData::U64(v) => builder.with_u64_data(v),
+        FieldData::U32(v) => builder.with_u32_data(v),
+        FieldData::I64(v) => builder.with_i64_data(v),
+    }
+    .with_shape(&shape);
+}
+
+/// Checks what HDF5 would otherwise reject late (or store wrongly): names and shapes.
+fn validate(path: &Path, frame: &Frame) -> Result<(), IoError> {
+    for (i, (name, field)) in frame.fields.iter().enumerate() {
+        if name.is_empty() || name == "." || name.contains('/') || name.contains('\0') {
+            return Err(invalid(
+                path,
+                &format!("field name {name:?} is not a valid HDF5 link name"),
+            ));
+        }
+        if frame.fields[..i].iter().any(|(n, _)| n == name) {
+            return Err(invalid(
+                path,
+                &format!("field {name:?} appears twice in one frame"),
+            ));
+        }
+        if let FieldData::F64 { data, shape } = field {
+            let count = shape.iter().try_fold(1usize, |acc, &n| acc.checked_mul(n));
+            if shape.is_empty() || count != Some(data.len()) {
+                return Err(invalid(
+                    path,
+                    &format!(
+                        "field {name:?} has {} values but shape {shape:?}",
+                        data.len()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Reads every frame of a snapshot file (for `breakup plot`, `report`, restart and tests).
+pub fn read_snapshots(path: &Path) -> Result<SnapshotFile, IoError> {
+    let file = File::open_streaming(path).map_err(|e| read(path, e))?;
+    let root = file.root().attrs().map_err(|e| read(path, e))?;
+    let dimension = integer_attr(path, &root, "dimension", "/")?;
+    let dimension = usize::try_from(dimension).map_err(|_| read(path, "bad dimension"))?;
+    let units = string_attr(path, &root, "units", "/")?;
+    if units != "SI" {
+        return Err(read(path, format!("units are {units:?}, expected \"SI\"")));
+    }
+    let deck = string_attr(path, &root, "deck", "/")?;
+    let output = file.group(OUTPUT).map_err(|e| read(path, e))?;
+    let mut names = output.groups().map_err(|e| read(path, e))?;
+    names.sort();
+    let mut frames = Vec::with_capacity(names.len());
+    for name in &names {
+        let group = output.group(name).map_err(|e| read(path, e))?;
+        frames.push(read_frame(path, &group, &format!("/{OUTPUT}/{name}"))?);
+    }
+    Ok(SnapshotFile {
+        dimension,
+        deck,
+        frames,
+    })
+}
+
+/// Reads one output group (`where_` names it in messages).
+fn read_frame(path: &Path, group: &hdf5_pure::Group, where_: &str) -> Result<Frame, IoError> {
+    let attrs = group.attrs().map_err(|e| read(path, e))?;
+    let Some(AttrValue::F64(time)) = attrs.get("time").cloned() else {
+        return Err(read(path, format!("{where_} has no f64 attribute `time`")));
+    };
+    let step = integer_attr(path, &attrs, "step", where_)?;
+    let step = u64::try_from(step).map_err(|_| read(path, format!("{where_}: bad step")))?;
+    let mut names = group.datasets().map_err(|e| read(path, e))?;
+    names.sort();
+    let mut fields = Vec::with_capacity(names.len());
+    for name in names {
+        let e = |e: hdf5_pure::Error| read(path, format!("{where_}/{name}: {e}"));
+        let ds = group.dataset(&name).map_err(e)?;
+        let data = match ds.dtype().map_err(e)? {
+            DType::F64 => {
+                let shape = ds.shape().map_err(e)?.iter().map(|&n| n as usize).collect();
+                let data = ds.read_f64().map_err(e)?;
+                FieldData::F64 { data, shape }
+            }
+            DType::U64 => FieldData::U64(ds.read_u64().map_err(e)?),
+            DType::U32 => FieldData::U32(ds.read_u32().map_err(e)?),
+            DType::I64 => FieldData::I64(ds.read_i64().map_err(e)?),
+            other => {
+                return Err(read(
+                    path,
+                    format!("{where_}/{name}: unsupported type {other}"),
+                ))
+            }
+        };
+        fields.push((name, data));
+    }
+    Ok(Frame { time, step, fields })
+}
+
+/// The name of the group of output number `index`.
+fn group_name(index: usize) -> String {
+    format!("{index:06}")
+}
+
+/// An integer attribute, whatever width it was stored with.
+fn integer_attr(
+    path: &Path,
+    attrs: &std::collections::HashMap<String, AttrValue>,
+    name: &str,
+    where_: &str,
+) -> Result<i128, IoError> {
+    Ok(match attrs.get(name) {
+        Some(AttrValue::I64(v)) => i128::from(*v),
+        Some(AttrValue::U64(v)) => i128::from(*v),
+        Some(AttrValue::I32(v)) => i128::from(*v),
+        Some(AttrValue::U32(v)) => i128::from(*v),
+        _ => {
+            return Err(read(
+                path,
+                format!("{where_} has no integer attribute `{name}`"),
+            ))
+        }
+    })
+}
+
+/// A string attribute, fixed- or variable-length.
+fn string_attr(
+    path: &Path,
+    attrs: &std::collections::HashMap<String, AttrValue>,
+    name: &str,
+    where_: &str,
+) -> Result<String, IoError> {
+    match attrs.get(name) {
+        Some(AttrValue::VarLenString(s))
+        | Some(AttrValue::String(s))
+        | Some(AttrValue::AsciiString(s))
+        | Some(AttrValue::VarLenAsciiString(s)) => Ok(s.clone()),
+        _ => Err(read(
+            path,
+            format!("{where_} has no string attribute `{name}`"),
+        )),
+    }
+}
+
+/// A read failure on `path`.
+fn read(path: &Path, reason: impl std::fmt::Display) -> IoError {
+    let (path, reason) = (path.to_path_buf(), reason.to_string());
+    IoError::Read { path, reason }
+}
+
+/// An HDF5-library failure on `path`.
+fn hdf5(path: &Path, reason: impl std::fmt::Display) -> IoError {
+    let (path, reason) = (path.to_path_buf(), reason.to_string());
+    IoError::Hdf5 { path, reason }
+}
+
+/// Inconsistent data that was to be written to `path`.
+fn invalid(path: &Path, reason: &str) -> IoError {
+    let (path, reason) = (path.to_path_buf(), reason.to_string());
+    IoError::Invalid { path, reason }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scratch directory removed on drop.
+    struct Scratch(PathBuf);
+    impl Scratch {
+        fn new(name: &str) -> Self {
+            let dir =
+                std::env::temp_dir().join(format!("breakup-snap-{name}-{}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&dir);
+            std::fs::create_dir_all(&dir).unwrap();
+            Scratch(dir)
+        }
+    }
+    impl Drop for Scratch {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    /// SplitMix64: deterministic "random" bits without a dependency.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+        fn f64s(&mut self, n: usize) -> Vec<f64> {
+            (0..n).map(|_| f64::from_bits(self.next())).collect()
+        }
+    }
+
+    /// The standard fields plus tensor and signed ones, `n` particles in `d` dimensions,
+    /// sorted by name (the order `read_snapshots` returns).
+    fn frame(rng: &mut Rng, n: usize, d: usize, time: f64, step: u64) -> Frame {
+        let mut real = |shape: Vec<usize>| FieldData::F64 {
+            data: rng.f64s(shape.iter().product()),
+            shape,
+        };
+        let mut fields: Vec<(String, FieldData)> = vec![
+            ("position".into(), real(vec![n, d])),
+            ("velocity".into(), real(vec![n, d])),
+            ("deviatoric_stress".into(), real(vec![n, d, d])),
+        ];
+        for name in [
+            "mass",
+            "density",
+            "pressure",
+            "internal_energy",
+            "smoothing_length",
+        ] {
+            fields.push((name.into(), real(vec![n])));
+        }
+        let ints: Vec<u64> = (0..n).map(|_| rng.next()).collect();
+        fields.push(("id".into(), FieldData::U64(ints.clone())));
+        fields.push((
+            "material".into(),
+            FieldData::U32(ints.iter().map(|&i| i as u32).collect()),
+        ));
+        fields.push((
+            "fragment".into(),
+            FieldData::I64(ints.iter().map(|&i| i as i64).collect()),
+        ));
+        fields.sort_by(|a, b| a.0.cmp(&b.0));
+        Frame { time, step, fields }
+    }
+
+    /// Exact comparison: f64 compared by bit pattern (NaN payloads, signed zeros included).
+    fn assert_bitwise_eq(a: &Frame, b: &Frame) {
+        assert_eq!(a.time.to_bits(), b.time.to_bits());
+        assert_eq!(a.step, b.step);
+        assert_eq!(a.fields.len(), b.fields.len());
+        for ((na, fa), (nb, fb)) in a.fields.iter().zip(&b.fields) {
+            assert_eq!(na, nb);
+            assert_eq!(fa.shape(), fb.shape(), "{na}");
+            match (fa, fb) {
+                (FieldData::F64 { data: x, .. }, FieldData::F64 { data: y, .. }) => {
+                    let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(x), bits(y), "{na}");
+                }
+                _ => assert_eq!(fa, fb, "{na}"),
+            }
+        }
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let dir = Scratch::new("roundtrip");
+        let path = dir.0.join("snapshots.h5");
+        let mut rng = Rng(42);
+        let frames: Vec<Frame> = (0..3)
+            .map(|k| frame(&mut rng, 50, 2, 1e-6 * k as f64, 10 * k))
+            .collect();
+        let mut writer = SnapshotWriter::new(&path, 2, "impact.toml");
+        for (k, f) in frames.iter().enumerate() {
+            writer.push(f.clone()).unwrap();
+            assert_eq!(writer.frames(), k + 1);
+            // The file is complete after every push.
+            assert_eq!(read_snapshots(&path).unwrap().frames.len(), k + 1);
+        }
+        let back = read_snapshots(&path).unwrap();
+        assert_eq!(back.dimension, 2);
+        assert_eq!(back.deck, "impact.toml");
+        assert_eq!(back.frames.len(), 3);
+        for (a, b) in frames.iter().zip(&back.frames) {
+            assert_bitwise_eq(a, b);
+        }
+        assert_eq!(
+            back.frames[1].field("position").unwrap().shape(),
+            vec![50, 2]
+        );
+        let leftovers = std::fs::read_dir(&dir.0).unwrap().count();
+        assert_eq!(leftovers, 1, "temporary files left behind");
+    }
+
+    #[test]
+    fn bad_input_is_an_error_and_keeps_the_file() {
+        let dir = Scratch::new("bad");
+        let path = dir.0.join("snapshots.h5");
+        let mut writer = SnapshotWriter::new(&path, 3, "d.toml");
+        let good = frame(&mut Rng(1), 4, 3, 0.0, 0);
+        writer.push(good.clone()).unwrap();
+        let with = |fields: Vec<(&str, FieldData)>| Frame {
+            fields: fields
+                .into_iter()
+                .map(|(n, f)| (n.to_string(), f))
+                .collect(),
+            ..good.clone()
+        };
+        let u32s = |v: u32| FieldData::U32(vec![v]);
+        let bad_shape = with(vec![(
+            "x",
+            FieldData::F64 {
+                data: vec![1.0; 5],
+                shape: vec![2, 3],
+            },
+        )]);
+        let bad_name = with(vec![("a/b", u32s(1))]);
+        let twice = with(vec![("a", u32s(1)), ("a", u32s(2))]);
+        for bad in [bad_shape, bad_name, twice] {
+            let err = writer.push(bad).unwrap_err();
+            assert!(err.to_string().contains("snapshots.h5"), "{err}");
+        }
+        assert_eq!(writer.frames(), 1);
+        assert_eq!(read_snapshots(&path).unwrap().frames.len(), 1);
+        assert!(SnapshotWriter::new(dir.0.join("d4.h5"), 4, "d")
+            .push(good)
+            .is_err());
+        assert!(read_snapshots(&dir.0.join("missing.h5")).is_err());
+        std::fs::write(dir.0.join("junk.h5"), b"not hdf5").unwrap();
+        assert!(read_snapshots(&dir.0.join("junk.h5")).is_err());
+    }
+}

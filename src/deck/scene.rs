@@ -1,0 +1,589 @@
+//! Scene assembly: a validated deck becomes materials, particles and solver options.
+//!
+//! Particles are laid on a regular lattice of spacing Δx clipped to each shape (points at
+//! `min + (k + ½) Δx` of the shape's bounding box), so a body of volume V holds about V/Δx^D
+//! particles of mass ρ Δx^D. A container's wall and fill share one lattice, so they meet without
+//! gap or overlap.
+
+use super::schema::{Body, Deck, Source};
+use super::shapes::{self, Region};
+use super::DeckError;
+use crate::material::{Material, MaterialLibrary};
+use crate::sim::SphOptions;
+use crate::sph::equations::ForceOptions;
+use crate::sph::particles::NewParticle;
+use crate::sph::timestep::TimestepOptions;
+use crate::sph::{Particles, Vector};
+use std::path::{Path, PathBuf};
+
+/// Every dataset name a snapshot may hold (`output.fields`).
+pub const FIELDS: &[&str] = &[
+    "id",
+    "material",
+    "position",
+    "velocity",
+    "mass",
+    "density",
+    "pressure",
+    "internal_energy",
+    "smoothing_length",
+];
+
+/// A deck checked against everything that does not need the particles built.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The deck file.
+    pub file: PathBuf,
+    /// Run name (deck `simulation.name` or the file stem).
+    pub name: String,
+    /// The deck as parsed.
+    pub deck: Deck,
+    /// Materials in index order; `material_names[k]` is the deck's name for `materials[k]`.
+    pub materials: Vec<Material>,
+    /// Deck names of the materials.
+    pub material_names: Vec<String>,
+    /// Material index of each body, and of its fill.
+    pub body_materials: Vec<(u32, Option<u32>)>,
+    /// Sorted snapshot times in (0, end_time], the end time last.
+    pub output_times: Vec<f64>,
+}
+
+fn err(
+    file: &Path,
+    key: impl Into<String>,
+    expected: &str,
+    found: impl std::fmt::Display,
+) -> DeckError {
+    DeckError::invalid(file, key, expected, &found.to_string())
+}
+
+/// Checks a parsed deck and resolves its materials.
+pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
+    let sim = &deck.simulation;
+    if !(1..=3).contains(&sim.dimension) {
+        return Err(err(
+            file,
+            "simulation.dimension",
+            "1, 2 or 3",
+            sim.dimension,
+        ));
+    }
+    if !(sim.end_time > 0.0) {
+        return Err(err(
+            file,
+            "simulation.end_time",
+            "a positive time",
+            sim.end_time,
+        ));
+    }
+    if !(sim.cfl > 0.0 && sim.cfl <= 1.0) {
+        return Err(err(file, "simulation.cfl", "a number in (0, 1]", sim.cfl));
+    }
+    if !(sim.acceleration_factor > 0.0 && sim.acceleration_factor <= 1.0) {
+        return Err(err(
+            file,
+            "simulation.acceleration_factor",
+            "a number in (0, 1]",
+            sim.acceleration_factor,
+        ));
+    }
+    if !(sim.max_dt_growth >= 1.0) {
+        return Err(err(
+            file,
+            "simulation.max_dt_growth",
+            "a number ≥ 1",
+            sim.max_dt_growth,
+        ));
+    }
+    let sph = &deck.sph;
+    if let Some(h) = sph.h {
+        if !(h > 0.0) {
+            return Err(err(file, "sph.h", "a positive length", h));
+        }
+    }
+    if !(sph.h_over_dx > 0.5 && sph.h_over_dx <= 4.0) {
+        return Err(err(
+            file,
+            "sph.h_over_dx",
+            "a ratio in (0.5, 4]",
+            sph.h_over_dx,
+        ));
+    }
+    let v = &sph.viscosity;
+    if !(v.alpha >= 0.0 && v.beta >= 0.0 && v.eta2 > 0.0) {
+        return Err(err(
+            file,
+            "sph.viscosity",
+            "alpha ≥ 0, beta ≥ 0, eta2 > 0",
+            format!("alpha = {}, beta = {}, eta2 = {}", v.alpha, v.beta, v.eta2),
+        ));
+    }
+    if deck.bodies.is_empty() {
+        return Err(err(file, "bodies", "at least one [[bodies]] entry", "none"));
+    }
+
+    // Materials: deck entries first (in key order), then library names used directly by bodies.
+    let library = MaterialLibrary::builtin().map_err(|e| DeckError::Invalid {
+        file: file.to_path_buf(),
+        key: "materials".into(),
+        message: format!("the built-in material library is broken: {e}"),
+    })?;
+    let known = || library.names().collect::<Vec<_>>().join(", ");
+    let mut materials = Vec::new();
+    let mut material_names = Vec::new();
+    for (name, table) in &deck.materials {
+        let key = format!("materials.{name}");
+        let base = match table.get("base") {
+            Some(toml::Value::String(b)) => b.clone(),
+            Some(other) => {
+                return Err(err(
+                    file,
+                    format!("{key}.base"),
+                    "a library material name",
+                    other,
+                ))
+            }
+            None => {
+                return Err(err(
+                    file,
+                    format!("{key}.base"),
+                    &format!("the library material to start from (one of: {})", known()),
+                    "nothing",
+                ))
+            }
+        };
+        let lib = library.get(&base).ok_or_else(|| {
+            err(
+                file,
+                format!("{key}.base"),
+                &format!("one of: {}", known()),
+                format!("{base:?}"),
+            )
+        })?;
+        let mut overrides = table.clone();
+        overrides.remove("base");
+        let mut m = lib
+            .with_overrides(&overrides)
+            .map_err(|e| DeckError::Invalid {
+                file: file.to_path_buf(),
+                key: key.clone(),
+                message: e.to_string(),
+            })?;
+        m.name = name.clone();
+        materials.push(m);
+        material_names.push(name.clone());
+    }
+    let mut index_of = |name: &str, key: String| -> Result<u32, DeckError> {
+        if let Some(k) = material_names.iter().position(|n| n == name) {
+            return Ok(k as u32);
+        }
+        match library.get(name) {
+            Some(m) => {
+                materials.push(m.clone());
+                material_names.push(name.to_string());
+                Ok((materials.len() - 1) as u32)
+            }
+            None => Err(err(
+                file,
+                key,
+                &format!(
+                    "a [materials] key or a library material (one of: {})",
+                    known()
+                ),
+                format!("{name:?}"),
+            )),
+        }
+    };
+    let mut body_materials = Vec::new();
+    for (b, body) in deck.bodies.iter().enumerate() {
+        let mat = index_of(&body.material, format!("bodies[{b}].material"))?;
+        let fill = match &body.fill {
+            Some(f) => Some(index_of(f, format!("bodies[{b}].fill"))?),
+            None => None,
+        };
+        body_materials.push((mat, fill));
+        check_body(file, b, body, sim.dimension)?;
+    }
+    for (s, source) in deck.sources.iter().enumerate() {
+        let Source::PointEnergy {
+            position,
+            energy,
+            radius,
+        } = source;
+        if position.len() != sim.dimension {
+            return Err(err(
+                file,
+                format!("sources[{s}].position"),
+                &format!("{} coordinates", sim.dimension),
+                position.len(),
+            ));
+        }
+        if !(*energy >= 0.0) {
+            return Err(err(
+                file,
+                format!("sources[{s}].energy"),
+                "a non-negative energy",
+                energy,
+            ));
+        }
+        if let Some(r) = radius {
+            if !(*r > 0.0) {
+                return Err(err(
+                    file,
+                    format!("sources[{s}].radius"),
+                    "a positive length",
+                    r,
+                ));
+            }
+        }
+    }
+    let out = &deck.output;
+    let mut output_times = Vec::new();
+    if let Some(dt) = out.interval {
+        if !(dt > 0.0) {
+            return Err(err(file, "output.interval", "a positive time", dt));
+        }
+        let n = (sim.end_time / dt).floor() as u64;
+        if n > 100_000 {
+            return Err(err(file, "output.interval", "at most 100000 snapshots", n));
+        }
+        output_times.extend((1..=n).map(|k| k as f64 * dt));
+    }
+    if let Some(times) = &out.times {
+        for (k, &t) in times.iter().enumerate() {
+            if !(t >= 0.0 && t <= sim.end_time) {
+                return Err(err(
+                    file,
+                    format!("output.times[{k}]"),
+                    "a time in [0, end_time]",
+                    t,
+                ));
+            }
+            if t > 0.0 {
+                output_times.push(t);
+            }
+        }
+    }
+    output_times.push(sim.end_time);
+    output_times.sort_by(f64::total_cmp);
+    output_times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * sim.end_time);
+    if let Some(fields) = &out.fields {
+        for (k, f) in fields.iter().enumerate() {
+            if !FIELDS.contains(&f.as_str()) {
+                return Err(err(
+                    file,
+                    format!("output.fields[{k}]"),
+                    &format!("one of: {}", FIELDS.join(", ")),
+                    format!("{f:?}"),
+                ));
+            }
+        }
+    }
+    let name = sim.name.clone().unwrap_or_else(|| {
+        file.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "run".into())
+    });
+    Ok(Scene {
+        file: file.to_path_buf(),
+        name,
+        deck,
+        materials,
+        material_names,
+        body_materials,
+        output_times,
+    })
+}
+
+fn check_body(file: &Path, b: usize, body: &Body, dim: usize) -> Result<(), DeckError> {
+    let key = |k: &str| format!("bodies[{b}].{k}");
+    if !(body.spacing > 0.0) {
+        return Err(err(file, key("spacing"), "a positive length", body.spacing));
+    }
+    shapes::check(&body.shape, dim)
+        .map_err(|(k, e, f)| err(file, key(&format!("shape.{k}")), &e, f))?;
+    let (lo, hi) = shapes::bounds(&body.shape, dim);
+    let cells: f64 = (0..dim)
+        .map(|k| ((hi[k] - lo[k]) / body.spacing).ceil().max(1.0))
+        .product();
+    if cells > 2e8 {
+        return Err(err(
+            file,
+            key("spacing"),
+            "a spacing giving at most 2e8 lattice points in the shape's bounding box",
+            format!("{} (≈{cells:.2e} points)", body.spacing),
+        ));
+    }
+    if let Some(v) = &body.velocity {
+        match (&v.vector, v.speed) {
+            (Some(vec), None) => {
+                if vec.len() != dim {
+                    return Err(err(
+                        file,
+                        key("velocity.vector"),
+                        &format!("{dim} components"),
+                        vec.len(),
+                    ));
+                }
+                if v.direction.is_some() || v.elevation.is_some() {
+                    return Err(err(
+                        file,
+                        key("velocity"),
+                        "either `vector` or `speed` with `direction`",
+                        "both",
+                    ));
+                }
+            }
+            (None, Some(_)) => {
+                if dim < 3 && v.elevation.is_some() {
+                    return Err(err(
+                        file,
+                        key("velocity.elevation"),
+                        "no elevation below 3D",
+                        "an elevation",
+                    ));
+                }
+            }
+            (Some(_), Some(_)) => {
+                return Err(err(
+                    file,
+                    key("velocity"),
+                    "either `vector` or `speed`, not both",
+                    "both",
+                ))
+            }
+            (None, None) => {
+                return Err(err(
+                    file,
+                    key("velocity"),
+                    "`speed` (with `direction`) or `vector`",
+                    "neither",
+                ))
+            }
+        }
+    }
+    if let Some(rho) = body.density {
+        if !(rho > 0.0) {
+            return Err(err(file, key("density"), "a positive density", rho));
+        }
+    }
+    if body.pressure.is_some() && body.internal_energy.is_some() {
+        return Err(err(
+            file,
+            key("pressure"),
+            "either `pressure` or `internal_energy`",
+            "both",
+        ));
+    }
+    Ok(())
+}
+
+/// The body's initial velocity as a D-vector.
+fn initial_velocity<const D: usize>(body: &Body) -> Vector<D> {
+    let mut out = Vector::<D>::zeros();
+    let Some(v) = &body.velocity else {
+        return out;
+    };
+    if let Some(vec) = &v.vector {
+        for k in 0..D {
+            out[k] = vec[k];
+        }
+        return out;
+    }
+    let speed = v.speed.unwrap_or(0.0);
+    let az = v.direction.unwrap_or(0.0);
+    let el = v.elevation.unwrap_or(0.0);
+    let dir = [az.cos() * el.cos(), az.sin() * el.cos(), el.sin()];
+    for k in 0..D {
+        out[k] = speed * dir[k];
+    }
+    out
+}
+
+/// Solves p(ρ, e) = p_target for e (the EOS is increasing in e for Γ > 0): bracketing, then
+/// bisection. Returns None when no e in ±1e12 J/kg gives that pressure.
+fn energy_for_pressure(m: &Material, rho: f64, p_target: f64) -> Option<f64> {
+    let f = |e: f64| m.eos.pressure_and_sound_speed(rho, e).0 - p_target;
+    let (mut lo, mut hi) = (-1.0, 1.0);
+    while f(lo) > 0.0 {
+        lo *= 4.0;
+        if lo < -1e12 {
+            return None;
+        }
+    }
+    while f(hi) < 0.0 {
+        hi *= 4.0;
+        if hi > 1e12 {
+            return None;
+        }
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo <= 1e-14 * hi.abs().max(lo.abs()).max(1e-300) {
+            break;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+impl Scene {
+    /// Spatial dimension.
+    pub fn dimension(&self) -> usize {
+        self.deck.simulation.dimension
+    }
+
+    /// Solver options from `[sph]` and `[simulation]`.
+    pub fn sph_options(&self) -> SphOptions {
+        let (s, sim) = (&self.deck.sph, &self.deck.simulation);
+        SphOptions {
+            kernel: s.kernel,
+            density: s.density,
+            forces: ForceOptions {
+                viscosity: s.viscosity,
+                variable_h: s.variable_h,
+            },
+            timestep: TimestepOptions {
+                cfl: sim.cfl,
+                acceleration_factor: sim.acceleration_factor,
+                max_growth: sim.max_dt_growth,
+            },
+        }
+    }
+
+    /// Lays the particles of every body and applies the energy sources.
+    pub fn particles<const D: usize>(&self) -> Result<Particles<D>, DeckError> {
+        let mut p = Particles::<D>::default();
+        for (b, body) in self.deck.bodies.iter().enumerate() {
+            let (mat, fill) = self.body_materials[b];
+            let before = p.len();
+            self.lay_body::<D>(&mut p, b, body, mat, fill)?;
+            if p.len() == before {
+                return Err(err(
+                    &self.file,
+                    format!("bodies[{b}].shape"),
+                    "a shape that holds at least one lattice point",
+                    format!("none at spacing {} m", body.spacing),
+                ));
+            }
+        }
+        self.apply_sources(&mut p);
+        Ok(p)
+    }
+
+    fn lay_body<const D: usize>(
+        &self,
+        p: &mut Particles<D>,
+        b: usize,
+        body: &Body,
+        mat: u32,
+        fill: Option<u32>,
+    ) -> Result<(), DeckError> {
+        let dx = body.spacing;
+        let h = self.deck.sph.h.unwrap_or(self.deck.sph.h_over_dx * dx);
+        let (lo, hi) = shapes::bounds(&body.shape, D);
+        let counts: Vec<usize> = (0..D)
+            .map(|k| (((hi[k] - lo[k]) / dx).round() as usize).max(1))
+            .collect();
+        // Centre the lattice in the bounding box.
+        let start: Vec<f64> = (0..D)
+            .map(|k| 0.5 * (lo[k] + hi[k]) - 0.5 * (counts[k] as f64 - 1.0) * dx)
+            .collect();
+        let v = initial_velocity::<D>(body);
+        let vol = dx.powi(D as i32);
+        let state = |m: u32, key: &str| -> Result<(f64, f64), DeckError> {
+            let material = &self.materials[m as usize];
+            let rho = if m == mat {
+                body.density.unwrap_or(material.rho0)
+            } else {
+                material.rho0
+            };
+            let e = match (body.internal_energy, body.pressure) {
+                (Some(e), _) => e,
+                (None, Some(pr)) => energy_for_pressure(material, rho, pr).ok_or_else(|| {
+                    err(
+                        &self.file,
+                        format!("bodies[{b}].{key}"),
+                        "a pressure the material's EOS can reach at this density",
+                        pr,
+                    )
+                })?,
+                (None, None) => 0.0,
+            };
+            Ok((rho, e))
+        };
+        let solid = state(mat, "pressure")?;
+        let filled = match fill {
+            Some(f) => Some((f, state(f, "pressure")?)),
+            None => None,
+        };
+        let total: usize = counts.iter().product();
+        let mut idx = [0usize; 3];
+        let mut x = vec![0.0; D];
+        for n in 0..total {
+            let mut r = n;
+            for k in 0..D {
+                idx[k] = r % counts[k];
+                r /= counts[k];
+                x[k] = start[k] + idx[k] as f64 * dx;
+            }
+            let (m, (rho, e)) = match shapes::classify(&body.shape, &x) {
+                Region::Outside => continue,
+                Region::Solid => (mat, solid),
+                Region::Fill => match filled {
+                    Some(f) => f,
+                    None => continue,
+                },
+            };
+            p.push(NewParticle {
+                material: m,
+                body: b as u32,
+                fixed: body.fixed,
+                x: Vector::<D>::from_column_slice(&x),
+                v,
+                m: rho * vol,
+                rho,
+                e,
+                h,
+            });
+        }
+        Ok(())
+    }
+
+    fn apply_sources<const D: usize>(&self, p: &mut Particles<D>) {
+        let finest = self
+            .deck
+            .bodies
+            .iter()
+            .map(|b| b.spacing)
+            .fold(f64::INFINITY, f64::min);
+        for source in &self.deck.sources {
+            let Source::PointEnergy {
+                position,
+                energy,
+                radius,
+            } = source;
+            let c = Vector::<D>::from_column_slice(position);
+            let r = radius.unwrap_or(1.5 * finest);
+            let inside: Vec<usize> = (0..p.len()).filter(|&i| (p.x[i] - c).norm() <= r).collect();
+            let (inside, mass) = if inside.is_empty() {
+                // Nearest particle takes it all.
+                let nearest = (0..p.len())
+                    .min_by(|&a, &b| (p.x[a] - c).norm().total_cmp(&(p.x[b] - c).norm()));
+                let v: Vec<usize> = nearest.into_iter().collect();
+                let m = v.iter().map(|&i| p.m[i]).sum::<f64>();
+                (v, m)
+            } else {
+                let m = inside.iter().map(|&i| p.m[i]).sum::<f64>();
+                (inside, m)
+            };
+            for i in inside {
+                p.e[i] += energy / mass;
+            }
+        }
+    }
+}

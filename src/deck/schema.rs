@@ -1,0 +1,318 @@
+//! The serde schema of a deck (`decks/reference.toml` documents every key).
+//!
+//! Every section denies unknown keys; dimensional values accept numbers (SI) or strings with units
+//! through [`crate::units::de`].
+
+use crate::sim::DensityMode;
+use crate::sph::viscosity::Viscosity;
+use crate::sph::Kernel;
+use crate::units::de;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// A whole deck.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Deck {
+    /// `[simulation]`: dimension, end time, time-step coefficients.
+    pub simulation: SimulationSection,
+    /// `[sph]`: kernel, smoothing length, density, viscosity.
+    #[serde(default)]
+    pub sph: SphSection,
+    /// `[materials.NAME]`: deck materials, each from a library entry (`base`) with overrides.
+    #[serde(default)]
+    pub materials: BTreeMap<String, toml::Table>,
+    /// `[[bodies]]`: the matter of the scene.
+    #[serde(default)]
+    pub bodies: Vec<Body>,
+    /// `[[sources]]`: energy deposited at t = 0 (e.g. a Sedov blast).
+    #[serde(default)]
+    pub sources: Vec<Source>,
+    /// `[output]`: when to write snapshots.
+    #[serde(default)]
+    pub output: OutputSection,
+}
+
+/// `[simulation]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    /// Optional run name (default: the deck file's stem).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Spatial dimension: 1, 2 (plane strain) or 3.
+    pub dimension: usize,
+    /// Simulated end time, s.
+    #[serde(deserialize_with = "de::time")]
+    pub end_time: f64,
+    /// Courant number of the CFL and viscosity criteria; default 0.3.
+    #[serde(default = "default_cfl", deserialize_with = "de::dimensionless")]
+    pub cfl: f64,
+    /// Coefficient of the acceleration criterion √(h/|a|); default 0.25.
+    #[serde(default = "default_accel", deserialize_with = "de::dimensionless")]
+    pub acceleration_factor: f64,
+    /// Largest growth of dt from one step to the next; default 1.25.
+    #[serde(default = "default_growth", deserialize_with = "de::dimensionless")]
+    pub max_dt_growth: f64,
+    /// Stop after this many steps even before `end_time` (default: no limit).
+    #[serde(default)]
+    pub max_steps: Option<u64>,
+}
+
+fn default_cfl() -> f64 {
+    0.3
+}
+fn default_accel() -> f64 {
+    0.25
+}
+fn default_growth() -> f64 {
+    1.25
+}
+fn default_h_over_dx() -> f64 {
+    1.3
+}
+
+/// `[sph]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphSection {
+    /// `cubic_spline` (default, the paper's B-spline) or `wendland_c2`.
+    #[serde(default)]
+    pub kernel: Kernel,
+    /// Smoothing length as a length (overrides `h_over_dx` for every body).
+    #[serde(default, deserialize_with = "de::opt_length")]
+    pub h: Option<f64>,
+    /// Smoothing length as a ratio to each body's particle spacing; default 1.3.
+    #[serde(default = "default_h_over_dx", deserialize_with = "de::dimensionless")]
+    pub h_over_dx: f64,
+    /// `continuity` (default) or `summation` (the paper's eq. 6).
+    #[serde(default)]
+    pub density: DensityMode,
+    /// Evolve h with dh/dt = −h/(Dρ) dρ/dt; default false.
+    #[serde(default)]
+    pub variable_h: bool,
+    /// Monaghan–Gingold artificial viscosity.
+    #[serde(default)]
+    pub viscosity: Viscosity,
+}
+
+impl Default for SphSection {
+    fn default() -> Self {
+        SphSection {
+            kernel: Kernel::default(),
+            h: None,
+            h_over_dx: default_h_over_dx(),
+            density: DensityMode::default(),
+            variable_h: false,
+            viscosity: Viscosity::default(),
+        }
+    }
+}
+
+/// `[[bodies]]`: a shape filled with particles of one material on a regular lattice.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Name used in outputs and messages (default `body<k>`).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// A key of `[materials]`, or a library material name used as is.
+    pub material: String,
+    /// Fill material of a container's interior (shapes with `wall`, rings).
+    #[serde(default)]
+    pub fill: Option<String>,
+    /// Lattice spacing Δx, m.
+    #[serde(deserialize_with = "de::length")]
+    pub spacing: f64,
+    /// The geometry.
+    pub shape: Shape,
+    /// Initial velocity (default at rest).
+    #[serde(default)]
+    pub velocity: Option<Velocity>,
+    /// Initial density (default the material's ρ0), kg/m³.
+    #[serde(default, deserialize_with = "de::opt_density")]
+    pub density: Option<f64>,
+    /// Initial pressure, Pa: sets the internal energy through the EOS.
+    #[serde(default, deserialize_with = "de::opt_pressure")]
+    pub pressure: Option<f64>,
+    /// Initial specific internal energy, J/kg (default 0, or from `pressure`).
+    #[serde(default, deserialize_with = "de::opt_specific_energy")]
+    pub internal_energy: Option<f64>,
+    /// Fixed particles (ghost layers): part of every sum, never moved.
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+/// Initial velocity: `{ speed, direction [, elevation] }` or `{ vector = [...] }`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Velocity {
+    /// Speed, m/s.
+    #[serde(default, deserialize_with = "de::opt_velocity")]
+    pub speed: Option<f64>,
+    /// Direction angle from +x, counter-clockwise in the x–y plane (default 0).
+    #[serde(default, deserialize_with = "de::opt_angle")]
+    pub direction: Option<f64>,
+    /// Elevation above the x–y plane, 3D only (default 0).
+    #[serde(default, deserialize_with = "de::opt_angle")]
+    pub elevation: Option<f64>,
+    /// The velocity as a vector of D speeds.
+    #[serde(default, deserialize_with = "opt_velocity_vec")]
+    pub vector: Option<Vec<f64>>,
+}
+
+fn opt_velocity_vec<'d, D: serde::Deserializer<'d>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {
+    de::velocity_vec(d).map(Some)
+}
+
+/// Axis of a cylinder or tube.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    /// Along x.
+    X,
+    /// Along y.
+    Y,
+    /// Along z.
+    Z,
+}
+
+impl Axis {
+    /// Index of the axis.
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+}
+
+fn default_axis() -> Axis {
+    Axis::Z
+}
+
+/// Shapes, tagged by `type`. Coordinates are lists of D lengths.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Shape {
+    /// Axis-aligned box (a segment in 1D, a rectangle in 2D); with `wall`, a hollow box.
+    #[serde(alias = "rectangle", alias = "segment")]
+    Box {
+        /// Lower corner.
+        #[serde(deserialize_with = "de::length_vec")]
+        min: Vec<f64>,
+        /// Upper corner.
+        #[serde(deserialize_with = "de::length_vec")]
+        max: Vec<f64>,
+        /// Wall thickness of a hollow box (its interior takes the body's `fill`).
+        #[serde(default, deserialize_with = "de::opt_length")]
+        wall: Option<f64>,
+    },
+    /// Disk (2D) or sphere (3D); with `wall`, a ring or spherical shell.
+    #[serde(alias = "disk", alias = "sphere")]
+    Circle {
+        /// Centre.
+        #[serde(deserialize_with = "de::length_vec")]
+        center: Vec<f64>,
+        /// Radius.
+        #[serde(deserialize_with = "de::length")]
+        radius: f64,
+        /// Wall thickness of a shell (its interior takes the body's `fill`).
+        #[serde(default, deserialize_with = "de::opt_length")]
+        wall: Option<f64>,
+    },
+    /// Annulus (2D) or, in 3D, a tube along `axis` of length `length`.
+    #[serde(alias = "tube")]
+    Ring {
+        /// Centre.
+        #[serde(deserialize_with = "de::length_vec")]
+        center: Vec<f64>,
+        /// Inner radius.
+        #[serde(deserialize_with = "de::length")]
+        inner_radius: f64,
+        /// Outer radius.
+        #[serde(deserialize_with = "de::length")]
+        outer_radius: f64,
+        /// 3D: axis of the tube (default z).
+        #[serde(default = "default_axis")]
+        axis: Axis,
+        /// 3D: length of the tube.
+        #[serde(default, deserialize_with = "de::opt_length")]
+        length: Option<f64>,
+    },
+    /// Solid cylinder, 3D, along `axis`; with `wall`, a closed can.
+    Cylinder {
+        /// Centre.
+        #[serde(deserialize_with = "de::length_vec")]
+        center: Vec<f64>,
+        /// Radius.
+        #[serde(deserialize_with = "de::length")]
+        radius: f64,
+        /// Length along the axis.
+        #[serde(deserialize_with = "de::length")]
+        length: f64,
+        /// Axis (default z).
+        #[serde(default = "default_axis")]
+        axis: Axis,
+        /// Wall thickness of a can.
+        #[serde(default, deserialize_with = "de::opt_length")]
+        wall: Option<f64>,
+    },
+    /// Polygon (2D), vertices in order.
+    Polygon {
+        /// Vertices.
+        #[serde(deserialize_with = "de::point_list")]
+        points: Vec<Vec<f64>>,
+    },
+    /// Thick polyline (2D): plates of `thickness` centred on each segment, joined at the
+    /// vertices — a frame like the paper's.
+    Polyline {
+        /// Vertices.
+        #[serde(deserialize_with = "de::point_list")]
+        points: Vec<Vec<f64>>,
+        /// Plate thickness.
+        #[serde(deserialize_with = "de::length")]
+        thickness: f64,
+    },
+}
+
+/// `[[sources]]`: energy added at t = 0.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Source {
+    /// Point energy: `energy` (J in 3D, J/m in 2D, J/m² in 1D) shared by mass among the particles
+    /// within `radius` of `position` (default radius: 1.5 × the finest spacing).
+    PointEnergy {
+        /// Where.
+        #[serde(deserialize_with = "de::length_vec")]
+        position: Vec<f64>,
+        /// How much, SI.
+        #[serde(deserialize_with = "de::dimensionless")]
+        energy: f64,
+        /// Deposition radius.
+        #[serde(default, deserialize_with = "de::opt_length")]
+        radius: Option<f64>,
+    },
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSection {
+    /// Simulated time between snapshots (default: only t = 0 and the end).
+    #[serde(default, deserialize_with = "de::opt_time")]
+    pub interval: Option<f64>,
+    /// Explicit snapshot times (in addition to `interval`).
+    #[serde(default, deserialize_with = "opt_time_vec")]
+    pub times: Option<Vec<f64>>,
+    /// Datasets to write (default all).
+    #[serde(default)]
+    pub fields: Option<Vec<String>>,
+}
+
+fn opt_time_vec<'d, D: serde::Deserializer<'d>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {
+    #[derive(Deserialize)]
+    struct T(#[serde(deserialize_with = "de::time")] f64);
+    Vec::<T>::deserialize(d).map(|v| Some(v.into_iter().map(|t| t.0).collect()))
+}

@@ -1,0 +1,325 @@
+//! Geometry of deck shapes: bounding boxes and point classification for the particle lattice.
+//!
+//! A lattice point is in the body's wall/solid ([`Region::Solid`]), in a container's interior
+//! ([`Region::Fill`]), or outside. Shapes are checked against the deck's dimension by
+//! [`check`], which names the offending key.
+
+use super::schema::{Axis, Shape};
+
+/// Where a point lies relative to a shape.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Region {
+    /// Not in the shape.
+    Outside,
+    /// In the shape's material (or its wall, for containers).
+    Solid,
+    /// In a container's interior.
+    Fill,
+}
+
+/// Checks vector lengths and positivity against the dimension; returns (key, expected, found).
+pub fn check(shape: &Shape, dim: usize) -> Result<(), (String, String, String)> {
+    let vec_len = |key: &str, v: &[f64]| {
+        if v.len() == dim {
+            Ok(())
+        } else {
+            Err((
+                key.to_string(),
+                format!("{dim} coordinates (the simulation's dimension)"),
+                format!("{}", v.len()),
+            ))
+        }
+    };
+    let positive = |key: &str, v: f64| {
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err((key.to_string(), "a positive length".into(), format!("{v}")))
+        }
+    };
+    let only = |dims: &[usize], what: &str| {
+        if dims.contains(&dim) {
+            Ok(())
+        } else {
+            Err((
+                "type".to_string(),
+                format!("a shape available in {dim}D ({what} is for {dims:?}D)"),
+                what.to_string(),
+            ))
+        }
+    };
+    match shape {
+        Shape::Box { min, max, wall } => {
+            vec_len("min", min)?;
+            vec_len("max", max)?;
+            for k in 0..dim {
+                if max[k] <= min[k] {
+                    return Err((
+                        format!("max[{k}]"),
+                        format!("greater than min[{k}] = {}", min[k]),
+                        format!("{}", max[k]),
+                    ));
+                }
+            }
+            if let Some(w) = wall {
+                positive("wall", *w)?;
+            }
+        }
+        Shape::Circle {
+            center,
+            radius,
+            wall,
+        } => {
+            vec_len("center", center)?;
+            positive("radius", *radius)?;
+            if let Some(w) = wall {
+                positive("wall", *w)?;
+            }
+        }
+        Shape::Ring {
+            center,
+            inner_radius,
+            outer_radius,
+            length,
+            ..
+        } => {
+            only(&[2, 3], "ring")?;
+            vec_len("center", center)?;
+            positive("outer_radius", *outer_radius)?;
+            if !(*inner_radius >= 0.0 && inner_radius < outer_radius) {
+                return Err((
+                    "inner_radius".into(),
+                    "a length in [0, outer_radius)".into(),
+                    format!("{inner_radius}"),
+                ));
+            }
+            if dim == 3 {
+                match length {
+                    Some(l) => positive("length", *l)?,
+                    None => {
+                        return Err((
+                            "length".into(),
+                            "the tube's length (required in 3D)".into(),
+                            "nothing".into(),
+                        ))
+                    }
+                }
+            }
+        }
+        Shape::Cylinder {
+            center,
+            radius,
+            length,
+            wall,
+            ..
+        } => {
+            only(&[3], "cylinder")?;
+            vec_len("center", center)?;
+            positive("radius", *radius)?;
+            positive("length", *length)?;
+            if let Some(w) = wall {
+                positive("wall", *w)?;
+            }
+        }
+        Shape::Polygon { points } => {
+            only(&[2], "polygon")?;
+            if points.len() < 3 {
+                return Err((
+                    "points".into(),
+                    "at least 3 vertices".into(),
+                    format!("{}", points.len()),
+                ));
+            }
+            for (i, p) in points.iter().enumerate() {
+                vec_len(&format!("points[{i}]"), p)?;
+            }
+        }
+        Shape::Polyline { points, thickness } => {
+            only(&[2], "polyline")?;
+            positive("thickness", *thickness)?;
+            if points.len() < 2 {
+                return Err((
+                    "points".into(),
+                    "at least 2 vertices".into(),
+                    format!("{}", points.len()),
+                ));
+            }
+            for (i, p) in points.iter().enumerate() {
+                vec_len(&format!("points[{i}]"), p)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Axis-aligned bounding box (min, max) of a checked shape in `dim` dimensions.
+pub fn bounds(shape: &Shape, dim: usize) -> (Vec<f64>, Vec<f64>) {
+    match shape {
+        Shape::Box { min, max, .. } => (min.clone(), max.clone()),
+        Shape::Circle { center, radius, .. } => (
+            center.iter().map(|c| c - radius).collect(),
+            center.iter().map(|c| c + radius).collect(),
+        ),
+        Shape::Ring {
+            center,
+            outer_radius,
+            axis,
+            length,
+            ..
+        } => cylinder_bounds(center, *outer_radius, length.unwrap_or(0.0), *axis, dim),
+        Shape::Cylinder {
+            center,
+            radius,
+            length,
+            axis,
+            ..
+        } => cylinder_bounds(center, *radius, *length, *axis, dim),
+        Shape::Polygon { points } => points_bounds(points, 0.0),
+        Shape::Polyline { points, thickness } => points_bounds(points, 0.5 * thickness),
+    }
+}
+
+fn cylinder_bounds(c: &[f64], r: f64, len: f64, axis: Axis, dim: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut lo: Vec<f64> = c.iter().map(|x| x - r).collect();
+    let mut hi: Vec<f64> = c.iter().map(|x| x + r).collect();
+    if dim == 3 {
+        let a = axis.index();
+        lo[a] = c[a] - 0.5 * len;
+        hi[a] = c[a] + 0.5 * len;
+    }
+    (lo, hi)
+}
+
+fn points_bounds(points: &[Vec<f64>], grow: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut lo = vec![f64::INFINITY; 2];
+    let mut hi = vec![f64::NEG_INFINITY; 2];
+    for p in points {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k] - grow);
+            hi[k] = hi[k].max(p[k] + grow);
+        }
+    }
+    (lo, hi)
+}
+
+/// Classifies point `x` (length `dim`) against a checked shape.
+pub fn classify(shape: &Shape, x: &[f64]) -> Region {
+    let dim = x.len();
+    let solid_or_fill = |inside_outer: bool, inside_inner: bool| match (inside_outer, inside_inner)
+    {
+        (false, _) => Region::Outside,
+        (true, true) => Region::Fill,
+        (true, false) => Region::Solid,
+    };
+    match shape {
+        Shape::Box { min, max, wall } => {
+            let inside = (0..dim).all(|k| x[k] >= min[k] && x[k] <= max[k]);
+            let inner =
+                wall.is_some_and(|w| (0..dim).all(|k| x[k] > min[k] + w && x[k] < max[k] - w));
+            solid_or_fill(inside, inner)
+        }
+        Shape::Circle {
+            center,
+            radius,
+            wall,
+        } => {
+            let r = dist(x, center);
+            solid_or_fill(r <= *radius, wall.is_some_and(|w| r < radius - w))
+        }
+        Shape::Ring {
+            center,
+            inner_radius,
+            outer_radius,
+            axis,
+            length,
+        } => {
+            let (r, along) = radial(x, center, *axis);
+            let in_len = dim < 3 || along.abs() <= 0.5 * length.unwrap_or(0.0);
+            solid_or_fill(r <= *outer_radius && in_len, r < *inner_radius)
+        }
+        Shape::Cylinder {
+            center,
+            radius,
+            length,
+            axis,
+            wall,
+        } => {
+            let (r, along) = radial(x, center, *axis);
+            let inside = r <= *radius && along.abs() <= 0.5 * length;
+            let inner = wall.is_some_and(|w| r < radius - w && along.abs() < 0.5 * length - w);
+            solid_or_fill(inside, inner)
+        }
+        Shape::Polygon { points } => {
+            if point_in_polygon(x, points) {
+                Region::Solid
+            } else {
+                Region::Outside
+            }
+        }
+        Shape::Polyline { points, thickness } => {
+            if in_polyline(x, points, *thickness) {
+                Region::Solid
+            } else {
+                Region::Outside
+            }
+        }
+    }
+}
+
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (p - q) * (p - q))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Distance from the axis through `c` and the coordinate along it (2D: distance from `c`).
+fn radial(x: &[f64], c: &[f64], axis: Axis) -> (f64, f64) {
+    if x.len() < 3 {
+        return (dist(x, c), 0.0);
+    }
+    let a = axis.index();
+    let r2: f64 = (0..3)
+        .filter(|&k| k != a)
+        .map(|k| (x[k] - c[k]).powi(2))
+        .sum();
+    (r2.sqrt(), x[a] - c[a])
+}
+
+/// Even–odd rule.
+fn point_in_polygon(x: &[f64], pts: &[Vec<f64>]) -> bool {
+    let mut inside = false;
+    let n = pts.len();
+    let mut j = n - 1;
+    for i in 0..n {
+        let (xi, yi, xj, yj) = (pts[i][0], pts[i][1], pts[j][0], pts[j][1]);
+        if (yi > x[1]) != (yj > x[1]) && x[0] < (xj - xi) * (x[1] - yi) / (yj - yi) + xi {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+/// Union of plates of `t` centred on each segment (square ends) and discs of diameter `t` at the
+/// interior vertices (so that joints have no notch).
+fn in_polyline(x: &[f64], pts: &[Vec<f64>], t: f64) -> bool {
+    let half = 0.5 * t;
+    for w in pts.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let len = (dx * dx + dy * dy).sqrt();
+        if len == 0.0 {
+            continue;
+        }
+        let (ux, uy) = (dx / len, dy / len);
+        let (px, py) = (x[0] - a[0], x[1] - a[1]);
+        let along = px * ux + py * uy;
+        let across = -px * uy + py * ux;
+        if (0.0..=len).contains(&along) && across.abs() <= half {
+            return true;
+        }
+    }
+    pts[1..pts.len() - 1].iter().any(|v| dist(x, v) <= half)
+}

@@ -1,0 +1,253 @@
+//! A run: deck → scene → simulation → outputs (`summary.json`, `snapshots.h5`).
+//!
+//! The driver steps the simulation from one output time to the next and writes each snapshot
+//! through [`crate::io`]. When the simulation stops on a non-physical state, what was computed
+//! is still written (a last snapshot and a `summary.json` carrying the error) before the error is
+//! returned.
+
+use crate::deck::{self, DeckError, Scene};
+use crate::io::atomic::write_atomic;
+use crate::io::snapshot::{FieldData, Frame, SnapshotWriter};
+use crate::io::IoError;
+use crate::sim::{Energy, SimError, Simulation, StageTimers};
+use crate::sph::Particles;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Why a run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The deck is invalid.
+    #[error(transparent)]
+    Deck(#[from] DeckError),
+    /// The simulation stopped.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// An output could not be written.
+    #[error(transparent)]
+    Io(#[from] IoError),
+}
+
+/// How to run.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// Output directory (default `runs/<deck name>/`); None with `write_outputs = false`.
+    pub out_dir: Option<PathBuf>,
+    /// Write `summary.json` and `snapshots.h5` (validation runs may skip them).
+    pub write_outputs: bool,
+}
+
+/// The figures of a finished run, written as `summary.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunSummary {
+    /// Deck file.
+    pub deck: String,
+    /// Run name.
+    pub name: String,
+    /// Spatial dimension.
+    pub dimension: usize,
+    /// Particle count.
+    pub particles: usize,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated end time reached, s.
+    pub end_time_s: f64,
+    /// Wall time of the step loop, s.
+    pub wall_s: f64,
+    /// particles × steps / wall_s.
+    pub particle_steps_per_s: f64,
+    /// (E_end − E_0) / |E_0|, total (kinetic + internal) energy.
+    pub energy_rel_error: f64,
+    /// |P_end − P_0|, kg m/s (per unit area in 1D, per unit length in 2D).
+    pub momentum_abs_error: f64,
+    /// Steps limited by each criterion.
+    pub dt_limiter_counts: BTreeMap<String, u64>,
+    /// Initial energy budget.
+    pub energy_initial: Energy,
+    /// Final energy budget.
+    pub energy_final: Energy,
+    /// Σ m v at t = 0.
+    pub momentum_initial: Vec<f64>,
+    /// Σ m v at the end.
+    pub momentum_final: Vec<f64>,
+    /// Wall time per stage, s.
+    pub stage_wall_s: StageTimers,
+    /// Threads used.
+    pub threads: usize,
+    /// Snapshots written.
+    pub snapshots: usize,
+    /// The error that stopped the run, if any.
+    pub error: Option<String>,
+    /// Output directory, if outputs were written.
+    pub out_dir: Option<String>,
+}
+
+/// One snapshot of the particles, in id order.
+pub fn frame<const D: usize>(
+    p: &Particles<D>,
+    time: f64,
+    step: u64,
+    fields: Option<&[String]>,
+) -> Frame {
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    order.sort_by_key(|&i| p.id[i]);
+    let want = |name: &str| fields.is_none_or(|f| f.iter().any(|x| x == name));
+    let scalar = |v: &[f64]| FieldData::scalar(order.iter().map(|&i| v[i]).collect());
+    let vector = |v: &[crate::sph::Vector<D>]| FieldData::F64 {
+        data: order
+            .iter()
+            .flat_map(|&i| v[i].iter().copied().collect::<Vec<_>>())
+            .collect(),
+        shape: vec![p.len(), D],
+    };
+    let mut out = Vec::new();
+    if want("id") {
+        out.push((
+            "id".into(),
+            FieldData::U64(order.iter().map(|&i| p.id[i]).collect()),
+        ));
+    }
+    if want("material") {
+        out.push((
+            "material".into(),
+            FieldData::U32(order.iter().map(|&i| p.material[i]).collect()),
+        ));
+    }
+    let named: [(&str, &dyn Fn() -> FieldData); 7] = [
+        ("position", &|| vector(&p.x)),
+        ("velocity", &|| vector(&p.v)),
+        ("mass", &|| scalar(&p.m)),
+        ("density", &|| scalar(&p.rho)),
+        ("pressure", &|| scalar(&p.p)),
+        ("internal_energy", &|| scalar(&p.e)),
+        ("smoothing_length", &|| scalar(&p.h)),
+    ];
+    for (name, make) in named {
+        if want(name) {
+            out.push((name.to_string(), make()));
+        }
+    }
+    Frame {
+        time,
+        step,
+        fields: out,
+    }
+}
+
+/// Loads, checks and runs a deck file.
+pub fn run_deck(path: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
+    let (_, parsed) = deck::load(path)?;
+    let scene = deck::build_scene(path, parsed)?;
+    match scene.dimension() {
+        1 => run_scene::<1>(&scene, opts).map(|r| r.0),
+        2 => run_scene::<2>(&scene, opts).map(|r| r.0),
+        _ => run_scene::<3>(&scene, opts).map(|r| r.0),
+    }
+}
+
+fn to_vec<const D: usize>(v: crate::sph::Vector<D>) -> Vec<f64> {
+    v.iter().copied().collect()
+}
+
+/// Runs a checked scene in dimension `D`; returns the summary and the final state.
+pub fn run_scene<const D: usize>(
+    scene: &Scene,
+    opts: &RunOptions,
+) -> Result<(RunSummary, Simulation<D>), RunError> {
+    let particles = scene.particles::<D>()?;
+    let mut sim = Simulation::new(particles, scene.materials.clone(), scene.sph_options())?;
+    let out_dir = opts
+        .out_dir
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
+    let fields = scene.deck.output.fields.as_deref();
+    let mut writer = if opts.write_outputs {
+        std::fs::create_dir_all(&out_dir).map_err(|source| IoError::Write {
+            path: out_dir.clone(),
+            source,
+        })?;
+        let deck_name = scene
+            .file
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned());
+        let mut w = SnapshotWriter::new(
+            out_dir.join("snapshots.h5"),
+            D,
+            &deck_name.unwrap_or_default(),
+        );
+        w.push(frame(&sim.particles, sim.time, sim.step, fields))?;
+        Some(w)
+    } else {
+        None
+    };
+    let e0 = sim.energy();
+    let p0 = sim.particles.momentum();
+    let max_steps = scene.deck.simulation.max_steps.unwrap_or(u64::MAX);
+    let start = Instant::now();
+    let mut error = None;
+    'outer: for &t_out in &scene.output_times {
+        while sim.time < t_out {
+            if sim.step >= max_steps {
+                break 'outer;
+            }
+            if let Err(e) = sim.step(t_out) {
+                error = Some(e);
+                break 'outer;
+            }
+        }
+        if let Some(w) = writer.as_mut() {
+            w.push(frame(&sim.particles, sim.time, sim.step, fields))?;
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    if let (Some(w), Some(_)) = (writer.as_mut(), &error) {
+        w.push(frame(&sim.particles, sim.time, sim.step, fields))?;
+    }
+    let e1 = sim.energy();
+    let p1 = sim.particles.momentum();
+    let n = sim.particles.len();
+    let summary = RunSummary {
+        deck: scene.file.display().to_string(),
+        name: scene.name.clone(),
+        dimension: D,
+        particles: n,
+        steps: sim.step,
+        end_time_s: sim.time,
+        wall_s: wall,
+        particle_steps_per_s: if wall > 0.0 {
+            n as f64 * sim.step as f64 / wall
+        } else {
+            0.0
+        },
+        energy_rel_error: (e1.total - e0.total) / e0.total.abs().max(f64::MIN_POSITIVE),
+        momentum_abs_error: (p1 - p0).norm(),
+        dt_limiter_counts: sim
+            .dt_counts
+            .iter()
+            .map(|(k, v)| (k.name().to_string(), *v))
+            .collect(),
+        energy_initial: e0,
+        energy_final: e1,
+        momentum_initial: to_vec(p0),
+        momentum_final: to_vec(p1),
+        stage_wall_s: sim.timers,
+        threads: rayon::current_num_threads(),
+        snapshots: writer.as_ref().map_or(0, |w| w.frames()),
+        error: error.as_ref().map(|e| e.to_string()),
+        out_dir: writer.as_ref().map(|_| out_dir.display().to_string()),
+    };
+    if writer.is_some() {
+        let path = out_dir.join("summary.json");
+        let json = serde_json::to_vec_pretty(&summary).map_err(|e| IoError::Invalid {
+            path: path.clone(),
+            reason: e.to_string(),
+        })?;
+        write_atomic(&path, &json)?;
+    }
+    match error {
+        Some(e) => Err(e.into()),
+        None => Ok((summary, sim)),
+    }
+}

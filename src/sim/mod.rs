@@ -1,0 +1,329 @@
+//! `Simulation`: owns the matter of a scene and its step loop.
+//!
+//! One step is a short list of named stages (SWIFT's order):
+//! `kick_drift → sort_and_neighbours → density → eos → forces → kick → vote`.
+//! Only what the scene needs runs: summation density only when the deck asks for it (else ρ is
+//! integrated by continuity), artificial viscosity only when α or β is non-zero, dh/dt only with
+//! variable h. Each stage is timed for `breakup bench` and `summary.json`.
+
+use crate::material::Material;
+use crate::sph::equations::{self, ForceOptions};
+use crate::sph::integrator::{self, HalfStep};
+use crate::sph::kernel::{CubicSpline, Kernel, KernelShape, WendlandC2};
+use crate::sph::neighbors::{self, NeighborList};
+use crate::sph::timestep::{self, Criterion, DtVote, TimestepOptions};
+use crate::sph::Particles;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// How density is obtained (`sph.density`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DensityMode {
+    /// Equation (6) of the paper: ρ_i = Σ_j m_j W_ij, recomputed from positions every step.
+    Summation,
+    /// Continuity equation dρ/dt = Σ_j m_j v_ij·∇W_ij, integrated: free surfaces keep their
+    /// density, which solids need. Default.
+    #[default]
+    Continuity,
+}
+
+/// Solver options assembled from the deck.
+#[derive(Clone, Copy, Debug)]
+pub struct SphOptions {
+    /// Smoothing kernel.
+    pub kernel: Kernel,
+    /// Density by summation or continuity.
+    pub density: DensityMode,
+    /// Viscosity and variable h.
+    pub forces: ForceOptions,
+    /// Time-step coefficients.
+    pub timestep: TimestepOptions,
+}
+
+/// Wall time spent in each stage, s.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct StageTimers {
+    /// Sorting by cell and building neighbour lists.
+    pub neighbours: f64,
+    /// Summation density.
+    pub density: f64,
+    /// Equation of state.
+    pub eos: f64,
+    /// Pair forces (momentum, energy, continuity).
+    pub forces: f64,
+    /// Kicks, drift and the time-step vote.
+    pub integration: f64,
+}
+
+/// A run that cannot go on.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum SimError {
+    /// A field became non-finite or a density non-positive.
+    #[error("non-physical state at step {step} (t = {time:.6e} s): particle {particle} of material `{material}` has {field} = {value}")]
+    NonPhysical {
+        /// Step number.
+        step: u64,
+        /// Simulated time, s.
+        time: f64,
+        /// Particle id.
+        particle: u64,
+        /// Material name.
+        material: String,
+        /// Field name.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// The time step fell below the allowed fraction of its first value.
+    #[error("time step collapsed at step {step} (t = {time:.6e} s): dt = {dt:.3e} s < {floor:.3e} s, limited by {criterion} at particle {particle} of material `{material}`")]
+    TimestepCollapse {
+        /// Step number.
+        step: u64,
+        /// Simulated time, s.
+        time: f64,
+        /// The step, s.
+        dt: f64,
+        /// The floor it fell below, s.
+        floor: f64,
+        /// Limiting criterion.
+        criterion: &'static str,
+        /// Limiting particle id.
+        particle: u64,
+        /// Its material.
+        material: String,
+    },
+}
+
+/// Smallest allowed step as a fraction of the first step.
+pub const DT_COLLAPSE_FRACTION: f64 = 1e-4;
+
+/// The state of a running scene.
+#[derive(Clone, Debug)]
+pub struct Simulation<const D: usize> {
+    /// Active SPH particles.
+    pub particles: Particles<D>,
+    /// Material table indexed by `Particles::material`.
+    pub materials: Vec<Material>,
+    /// Solver options.
+    pub options: SphOptions,
+    /// Simulated time, s.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// The last step taken, s (0 before the first).
+    pub last_dt: f64,
+    /// The first step taken, s (the reference of the collapse check).
+    pub first_dt: f64,
+    /// The particles' vote for the next step.
+    pub next_vote: DtVote,
+    /// How many steps each criterion limited.
+    pub dt_counts: BTreeMap<Criterion, u64>,
+    /// Stage timers.
+    pub timers: StageTimers,
+    half: HalfStep<D>,
+    neighbors: NeighborList,
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Builds the simulation and evaluates the derivatives at t = 0.
+    pub fn new(
+        particles: Particles<D>,
+        materials: Vec<Material>,
+        options: SphOptions,
+    ) -> Result<Self, SimError> {
+        let mut sim = Simulation {
+            particles,
+            materials,
+            options,
+            time: 0.0,
+            step: 0,
+            last_dt: 0.0,
+            first_dt: 0.0,
+            next_vote: DtVote::unlimited(Criterion::Cfl),
+            dt_counts: BTreeMap::new(),
+            timers: StageTimers::default(),
+            half: HalfStep::default(),
+            neighbors: NeighborList::default(),
+        };
+        sim.evaluate();
+        sim.check_physical()?;
+        Ok(sim)
+    }
+
+    /// Number of directed neighbour pairs of the last evaluation.
+    pub fn pairs(&self) -> usize {
+        self.neighbors.pairs()
+    }
+
+    fn evaluate(&mut self) {
+        match self.options.kernel {
+            Kernel::CubicSpline => self.evaluate_with::<CubicSpline>(),
+            Kernel::WendlandC2 => self.evaluate_with::<WendlandC2>(),
+        }
+    }
+
+    /// Neighbours, density, EOS and forces at the current positions.
+    fn evaluate_with<K: KernelShape>(&mut self) {
+        let t0 = Instant::now();
+        let (grid, perm) = neighbors::sort_by_cell(&mut self.particles);
+        if let Some(perm) = perm {
+            self.half.permute(&perm);
+        }
+        self.neighbors = neighbors::find_neighbors(&self.particles, &grid);
+        let t1 = Instant::now();
+        if self.options.density == DensityMode::Summation {
+            equations::summation_density::<D, K>(&mut self.particles, &self.neighbors);
+        }
+        let t2 = Instant::now();
+        equations::update_eos(&mut self.particles, &self.materials);
+        let t3 = Instant::now();
+        equations::forces::<D, K>(&mut self.particles, &self.neighbors, &self.options.forces);
+        let t4 = Instant::now();
+        self.next_vote = timestep::vote(
+            &self.particles,
+            &self.options.timestep,
+            &self.options.forces.viscosity,
+        );
+        self.timers.neighbours += (t1 - t0).as_secs_f64();
+        self.timers.density += (t2 - t1).as_secs_f64();
+        self.timers.eos += (t3 - t2).as_secs_f64();
+        self.timers.forces += (t4 - t3).as_secs_f64();
+        self.timers.integration += t4.elapsed().as_secs_f64();
+    }
+
+    /// The step the next call to [`Simulation::step`] takes when it must not pass `t_limit`.
+    pub fn propose_dt(&self, t_limit: f64) -> DtVote {
+        let mut vote = self.next_vote;
+        if self.last_dt > 0.0 {
+            let grown = self.options.timestep.max_growth * self.last_dt;
+            if grown < vote.dt {
+                vote.dt = grown;
+                vote.criterion = Criterion::Growth;
+            }
+        }
+        let remaining = t_limit - self.time;
+        if remaining <= vote.dt {
+            vote.dt = remaining;
+            vote.criterion = Criterion::Output;
+        }
+        vote
+    }
+
+    /// Takes one step that does not pass `t_limit`, and returns the vote that set it.
+    pub fn step(&mut self, t_limit: f64) -> Result<DtVote, SimError> {
+        let vote = self.propose_dt(t_limit);
+        let dt = vote.dt;
+        if vote.criterion != Criterion::Output {
+            if self.first_dt == 0.0 {
+                self.first_dt = dt;
+            }
+            let floor = DT_COLLAPSE_FRACTION * self.first_dt;
+            if !(dt >= floor) {
+                return Err(SimError::TimestepCollapse {
+                    step: self.step,
+                    time: self.time,
+                    dt,
+                    floor,
+                    criterion: vote.criterion.name(),
+                    particle: vote.particle,
+                    material: self.material_name(vote.material),
+                });
+            }
+        }
+        let integrate_density = self.options.density == DensityMode::Continuity;
+        let t0 = Instant::now();
+        integrator::kick_drift(&mut self.particles, &mut self.half, dt, integrate_density);
+        self.timers.integration += t0.elapsed().as_secs_f64();
+        self.evaluate();
+        let t1 = Instant::now();
+        integrator::kick(&mut self.particles, &self.half, dt, integrate_density);
+        self.timers.integration += t1.elapsed().as_secs_f64();
+        self.time = if vote.criterion == Criterion::Output {
+            t_limit
+        } else {
+            self.time + dt
+        };
+        self.step += 1;
+        self.last_dt = dt;
+        *self.dt_counts.entry(vote.criterion).or_insert(0) += 1;
+        self.check_physical()?;
+        Ok(vote)
+    }
+
+    /// Steps until `t_limit` is reached.
+    pub fn advance_to(&mut self, t_limit: f64) -> Result<(), SimError> {
+        while self.time < t_limit {
+            self.step(t_limit)?;
+        }
+        Ok(())
+    }
+
+    fn material_name(&self, m: u32) -> String {
+        self.materials
+            .get(m as usize)
+            .map(|m| m.name.clone())
+            .unwrap_or_else(|| "-".into())
+    }
+
+    /// Stops on the first (lowest slot) particle with a non-finite field or ρ ≤ 0.
+    fn check_physical(&self) -> Result<(), SimError> {
+        let p = &self.particles;
+        let bad = (0..p.len()).find_map(|i| {
+            let fields: [(&'static str, f64); 4] = [
+                ("density", p.rho[i]),
+                ("internal_energy", p.e[i]),
+                ("pressure", p.p[i]),
+                ("smoothing_length", p.h[i]),
+            ];
+            for (name, v) in fields {
+                if !v.is_finite() || (name == "density" && v <= 0.0) {
+                    return Some((i, name, v));
+                }
+            }
+            for k in 0..D {
+                if !p.x[i][k].is_finite() {
+                    return Some((i, "position", p.x[i][k]));
+                }
+                if !p.v[i][k].is_finite() {
+                    return Some((i, "velocity", p.v[i][k]));
+                }
+            }
+            None
+        });
+        match bad {
+            None => Ok(()),
+            Some((i, field, value)) => Err(SimError::NonPhysical {
+                step: self.step,
+                time: self.time,
+                particle: p.id[i],
+                material: self.material_name(p.material[i]),
+                field,
+                value,
+            }),
+        }
+    }
+
+    /// Kinetic, internal and total energy, J.
+    pub fn energy(&self) -> Energy {
+        let kinetic = self.particles.kinetic_energy();
+        let internal = self.particles.internal_energy();
+        Energy {
+            kinetic,
+            internal,
+            total: kinetic + internal,
+        }
+    }
+}
+
+/// An energy budget, J (per unit area in 1D, per unit length in 2D).
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct Energy {
+    /// Σ ½ m v².
+    pub kinetic: f64,
+    /// Σ m e.
+    pub internal: f64,
+    /// kinetic + internal.
+    pub total: f64,
+}

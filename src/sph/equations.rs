@@ -1,0 +1,154 @@
+//! The SPH equations of the MAGI paper (Libersky, Allahdadi & Carney; Libersky & Petschek 1991):
+//!
+//! - (6) summation density ρ_i = Σ_j m_j W_ij (self term included);
+//! - continuity, the alternative: dρ_i/dt = Σ_j m_j v_ij · ∇_i W_ij;
+//! - (7) momentum dv_i/dt = −Σ_j m_j (P_i/ρ_i² + P_j/ρ_j² + Π_ij) ∇_i W_ij;
+//! - (8) energy de_i/dt = (P_i/ρ_i²) Σ_j m_j v_ij · ∇_i W_ij + ½ Σ_j m_j Π_ij v_ij · ∇_i W_ij;
+//! - variable smoothing length dh_i/dt = −(h_i / (D ρ_i)) dρ_i/dt (Benz 1990).
+//!
+//! W_ij = W(r_ij, h_ij) with the symmetric h_ij = (h_i + h_j)/2 and ∇_i W_ij = W'(r_ij) x_ij / r_ij,
+//! x_ij = x_i − x_j, v_ij = v_i − v_j. Every loop gathers over the neighbours of one particle in a
+//! fixed order, so results do not depend on the thread count; the pair term of (7) is exactly
+//! antisymmetric in i ↔ j, so total momentum is conserved to round-off.
+
+use super::kernel::KernelShape;
+use super::neighbors::NeighborList;
+use super::particles::{Particles, Vector};
+use super::viscosity::Viscosity;
+use crate::material::Material;
+use rayon::prelude::*;
+
+/// Options of the force evaluation that come from the deck.
+#[derive(Clone, Copy, Debug)]
+pub struct ForceOptions {
+    /// Artificial viscosity coefficients.
+    pub viscosity: Viscosity,
+    /// Evolve h with dh/dt = −h/(Dρ) dρ/dt.
+    pub variable_h: bool,
+}
+
+/// Summation density, equation (6). Fixed particles keep their density.
+pub fn summation_density<const D: usize, K: KernelShape>(p: &mut Particles<D>, nl: &NeighborList) {
+    let (x, m, h, fixed) = (&p.x, &p.m, &p.h, &p.fixed);
+    p.rho.par_iter_mut().enumerate().for_each(|(i, rho)| {
+        if fixed[i] {
+            return;
+        }
+        let mut sum = m[i] * K::w(0.0, h[i], D);
+        for &j in nl.of(i) {
+            let j = j as usize;
+            let hij = 0.5 * (h[i] + h[j]);
+            let r = (x[i] - x[j]).norm();
+            sum += m[j] * K::w(r, hij, D);
+        }
+        *rho = sum;
+    });
+}
+
+/// Pressure and sound speed from each material's EOS. Dispatch is per material: the particles
+/// of one material are swept with that material's EOS.
+pub fn update_eos<const D: usize>(p: &mut Particles<D>, materials: &[Material]) {
+    let (rho, e, mat) = (&p.rho, &p.e, &p.material);
+    for (mid, material) in materials.iter().enumerate() {
+        let eos = &material.eos;
+        let mid = mid as u32;
+        p.p.par_iter_mut()
+            .zip(p.c.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (pi, ci))| {
+                if mat[i] == mid {
+                    let (pp, cc) = eos.pressure_and_sound_speed(rho[i], e[i]);
+                    *pi = pp;
+                    *ci = cc;
+                }
+            });
+    }
+}
+
+/// The per-particle sums of one force evaluation.
+#[derive(Clone, Copy)]
+struct Sums<const D: usize> {
+    a: Vector<D>,
+    de: f64,
+    drho: f64,
+    mu_max: f64,
+    vrel_max: f64,
+}
+
+/// Momentum (7), energy (8), continuity and dh/dt, with Monaghan–Gingold viscosity.
+/// Fixed particles receive no derivatives.
+pub fn forces<const D: usize, K: KernelShape>(
+    p: &mut Particles<D>,
+    nl: &NeighborList,
+    opt: &ForceOptions,
+) {
+    let n = p.len();
+    let visc = opt.viscosity;
+    let visc_on = !visc.is_off();
+    let sums: Vec<Sums<D>> = {
+        let (x, v, m, rho, pr, c, h, fixed) =
+            (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h, &p.fixed);
+        (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut s = Sums {
+                    a: Vector::<D>::zeros(),
+                    de: 0.0,
+                    drho: 0.0,
+                    mu_max: 0.0,
+                    vrel_max: 0.0,
+                };
+                if fixed[i] {
+                    return s;
+                }
+                let (xi, vi, hi, ci, rhoi) = (x[i], v[i], h[i], c[i], rho[i]);
+                let pi_rho2 = pr[i] / (rhoi * rhoi);
+                let mut vdw_sum = 0.0;
+                let mut visc_de = 0.0;
+                for &j in nl.of(i) {
+                    let j = j as usize;
+                    let dx = xi - x[j];
+                    let r2 = dx.norm_squared();
+                    if r2 == 0.0 {
+                        continue;
+                    }
+                    let r = r2.sqrt();
+                    let hij = 0.5 * (hi + h[j]);
+                    let grad = dx * (K::dw_dr(r, hij, D) / r);
+                    let dv = vi - v[j];
+                    let vdotr = dv.dot(&dx);
+                    let vdw = dv.dot(&grad);
+                    let mj = m[j];
+                    let mut coef = pi_rho2 + pr[j] / (rho[j] * rho[j]);
+                    if visc_on {
+                        let (pij, mu) =
+                            visc.pi(vdotr, r2, hij, 0.5 * (ci + c[j]), 0.5 * (rhoi + rho[j]));
+                        coef += pij;
+                        visc_de += mj * pij * vdw;
+                        s.mu_max = s.mu_max.max(-mu);
+                    }
+                    s.a -= grad * (mj * coef);
+                    vdw_sum += mj * vdw;
+                    s.vrel_max = s.vrel_max.max(dv.norm_squared());
+                }
+                s.vrel_max = s.vrel_max.sqrt();
+                s.de = pi_rho2 * vdw_sum + 0.5 * visc_de;
+                s.drho = vdw_sum;
+                s
+            })
+            .collect()
+    };
+    let dim = D as f64;
+    for (i, s) in sums.into_iter().enumerate() {
+        p.dvdt[i] = s.a;
+        p.dedt[i] = s.de;
+        p.drhodt[i] = s.drho;
+        p.mu_max[i] = s.mu_max;
+        p.vrel_max[i] = s.vrel_max;
+        p.dhdt[i] = if opt.variable_h && !p.fixed[i] {
+            -p.h[i] / (dim * p.rho[i]) * s.drho
+        } else {
+            0.0
+        };
+    }
+}

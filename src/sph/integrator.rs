@@ -1,0 +1,132 @@
+//! Kick–drift–kick leapfrog (velocity Verlet), second order, one force evaluation per step
+//! (Springel 2005; SWIFT's `kick → drift → force → kick`).
+//!
+//! With derivatives (a, ė, ρ̇, ḣ) at t_n:
+//! 1. `kick1`: half-step values v½ = vₙ + aₙ dt/2, and likewise e½, ρ½, h½;
+//! 2. `drift`: xₙ₊₁ = xₙ + v½ dt; the other fields are predicted at tₙ₊₁ with the old rates
+//!    (v = v½ + aₙ dt/2, …) for the force evaluation;
+//! 3. forces at tₙ₊₁ (done by the caller);
+//! 4. `kick2`: vₙ₊₁ = v½ + aₙ₊₁ dt/2, and likewise e, ρ (continuity) and h.
+//!
+//! Fixed particles are never moved. With summation density, ρ is recomputed from positions at
+//! step 3 and is not integrated.
+
+use super::particles::{Particles, Vector};
+use rayon::prelude::*;
+
+/// The half-step values kept between `kick1` and `kick2`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HalfStep<const D: usize> {
+    /// v at t + dt/2.
+    pub v: Vec<Vector<D>>,
+    /// e at t + dt/2.
+    pub e: Vec<f64>,
+    /// ρ at t + dt/2 (continuity only).
+    pub rho: Vec<f64>,
+    /// h at t + dt/2.
+    pub h: Vec<f64>,
+}
+
+impl<const D: usize> HalfStep<D> {
+    /// Reorders the half-step values like the particles (see `neighbors::sort_by_cell`).
+    pub fn permute(&mut self, perm: &[u32]) {
+        super::particles::apply(&mut self.v, perm);
+        super::particles::apply(&mut self.e, perm);
+        super::particles::apply(&mut self.rho, perm);
+        super::particles::apply(&mut self.h, perm);
+    }
+}
+
+/// First half kick, then drift and prediction of the fields to the end of the step.
+pub fn kick_drift<const D: usize>(
+    p: &mut Particles<D>,
+    half: &mut HalfStep<D>,
+    dt: f64,
+    integrate_density: bool,
+) {
+    let n = p.len();
+    half.v.resize(n, Vector::<D>::zeros());
+    half.e.resize(n, 0.0);
+    half.rho.resize(n, 0.0);
+    half.h.resize(n, 0.0);
+    let hdt = 0.5 * dt;
+    let fixed = &p.fixed;
+    let (dvdt, dedt, drhodt, dhdt) = (&p.dvdt, &p.dedt, &p.drhodt, &p.dhdt);
+    p.x.par_iter_mut()
+        .zip(p.v.par_iter_mut())
+        .zip(half.v.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, ((x, v), vh))| {
+            if fixed[i] {
+                *vh = *v;
+                return;
+            }
+            *vh = *v + dvdt[i] * hdt;
+            *x += *vh * dt;
+            *v = *vh + dvdt[i] * hdt;
+        });
+    p.e.par_iter_mut()
+        .zip(half.e.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (e, eh))| {
+            if fixed[i] {
+                *eh = *e;
+                return;
+            }
+            *eh = *e + dedt[i] * hdt;
+            *e = *eh + dedt[i] * hdt;
+        });
+    p.h.par_iter_mut()
+        .zip(half.h.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (h, hh))| {
+            *hh = *h + dhdt[i] * hdt;
+            *h = *hh + dhdt[i] * hdt;
+        });
+    if integrate_density {
+        p.rho
+            .par_iter_mut()
+            .zip(half.rho.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (rho, rh))| {
+                if fixed[i] {
+                    *rh = *rho;
+                    return;
+                }
+                *rh = *rho + drhodt[i] * hdt;
+                *rho = *rh + drhodt[i] * hdt;
+            });
+    }
+}
+
+/// Second half kick with the derivatives at the end of the step.
+pub fn kick<const D: usize>(
+    p: &mut Particles<D>,
+    half: &HalfStep<D>,
+    dt: f64,
+    integrate_density: bool,
+) {
+    let hdt = 0.5 * dt;
+    let fixed = &p.fixed;
+    let (dvdt, dedt, drhodt, dhdt) = (&p.dvdt, &p.dedt, &p.drhodt, &p.dhdt);
+    p.v.par_iter_mut().enumerate().for_each(|(i, v)| {
+        if !fixed[i] {
+            *v = half.v[i] + dvdt[i] * hdt;
+        }
+    });
+    p.e.par_iter_mut().enumerate().for_each(|(i, e)| {
+        if !fixed[i] {
+            *e = half.e[i] + dedt[i] * hdt;
+        }
+    });
+    p.h.par_iter_mut().enumerate().for_each(|(i, h)| {
+        *h = half.h[i] + dhdt[i] * hdt;
+    });
+    if integrate_density {
+        p.rho.par_iter_mut().enumerate().for_each(|(i, rho)| {
+            if !fixed[i] {
+                *rho = half.rho[i] + drhodt[i] * hdt;
+            }
+        });
+    }
+}

@@ -1,0 +1,11 @@
+//! The SPH solver for active particles: data, kernel, neighbours, equations, time step, integrator.
+pub mod equations;
+pub mod integrator;
+pub mod kernel;
+pub mod neighbors;
+pub mod particles;
+pub mod timestep;
+pub mod viscosity;
+
+pub use kernel::Kernel;
+pub use particles::{Particles, Vector};

@@ -1,0 +1,121 @@
+//! The time-step vote: every particle proposes a step under each criterion, the smallest wins,
+//! and the winner (criterion, particle, material) is carried as a `Copy` value and formatted once.
+//!
+//! Criteria (Monaghan 1992 §10; Monaghan 1989):
+//! - `cfl`: C h_i / (c_i + max_j |v_i − v_j|), the sound crossing of one smoothing length plus the
+//!   fastest relative approach of a neighbour (Galilean invariant, so a body in uniform flight is
+//!   not penalised for its speed);
+//! - `viscosity`: C h_i / (c_i + 1.2 (α c_i + β max_j |μ_ij|));
+//! - `acceleration`: C_a √(h_i / |a_i|);
+//! and two that are not particle votes: `growth` (dt may grow by at most a factor per step) and
+//! `output` (the step is shortened to land exactly on an output or end time).
+
+use super::particles::Particles;
+use super::viscosity::Viscosity;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// What limited a time step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Criterion {
+    /// Sound and relative-speed crossing of h.
+    Cfl,
+    /// Artificial viscosity signal speed.
+    Viscosity,
+    /// Acceleration limit √(h/|a|).
+    Acceleration,
+    /// Growth limit relative to the previous step.
+    Growth,
+    /// Shortened to land on an output or the end time.
+    Output,
+}
+
+impl Criterion {
+    /// Lower-case name, as in `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Criterion::Cfl => "cfl",
+            Criterion::Viscosity => "viscosity",
+            Criterion::Acceleration => "acceleration",
+            Criterion::Growth => "growth",
+            Criterion::Output => "output",
+        }
+    }
+}
+
+/// A proposed time step and its reason.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DtVote {
+    /// Proposed step, s.
+    pub dt: f64,
+    /// The criterion that set it.
+    pub criterion: Criterion,
+    /// Id of the particle that set it (`u64::MAX` when no particle did).
+    pub particle: u64,
+    /// Material index of that particle.
+    pub material: u32,
+}
+
+impl DtVote {
+    /// A vote that no particle casts (e.g. an empty scene).
+    pub fn unlimited(criterion: Criterion) -> Self {
+        DtVote {
+            dt: f64::INFINITY,
+            criterion,
+            particle: u64::MAX,
+            material: u32::MAX,
+        }
+    }
+
+    fn better(self, o: DtVote) -> DtVote {
+        if (o.dt, o.particle) < (self.dt, self.particle) {
+            o
+        } else {
+            self
+        }
+    }
+}
+
+/// Time-step coefficients (`[simulation]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimestepOptions {
+    /// Courant number C of the `cfl` and `viscosity` criteria.
+    pub cfl: f64,
+    /// Coefficient C_a of the acceleration criterion.
+    pub acceleration_factor: f64,
+    /// Largest ratio of a step to the previous one.
+    pub max_growth: f64,
+}
+
+/// The smallest step proposed by any non-fixed particle. Deterministic: ties go to the lower id.
+pub fn vote<const D: usize>(p: &Particles<D>, opt: &TimestepOptions, visc: &Viscosity) -> DtVote {
+    (0..p.len())
+        .into_par_iter()
+        .filter(|&i| !p.fixed[i])
+        .map(|i| {
+            let (h, c) = (p.h[i], p.c[i]);
+            let mk = |dt: f64, criterion| DtVote {
+                dt,
+                criterion,
+                particle: p.id[i],
+                material: p.material[i],
+            };
+            let cfl = mk(opt.cfl * h / (c + p.vrel_max[i]), Criterion::Cfl);
+            let visc_dt = opt.cfl * h / (c + 1.2 * (visc.alpha * c + visc.beta * p.mu_max[i]));
+            let mut best = cfl.better(mk(visc_dt, Criterion::Viscosity));
+            let a = p.dvdt[i].norm();
+            if a > 0.0 {
+                best = best.better(mk(
+                    opt.acceleration_factor * (h / a).sqrt(),
+                    Criterion::Acceleration,
+                ));
+            }
+            // A NaN vote must not win silently: map it to zero so the run stops on it.
+            if best.dt.is_nan() {
+                best.dt = 0.0;
+            }
+            best
+        })
+        .reduce(|| DtVote::unlimited(Criterion::Cfl), DtVote::better)
+}

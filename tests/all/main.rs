@@ -1,0 +1,1 @@
+mod hdf5_readback;
