@@ -446,6 +446,7 @@ impl Scene {
             forces: ForceOptions {
                 viscosity: s.viscosity,
                 variable_h: s.variable_h,
+                integrate_h: s.density == crate::sim::DensityMode::Continuity,
             },
             timestep: TimestepOptions {
                 cfl: sim.cfl,

@@ -124,6 +124,8 @@ pub struct Simulation<const D: usize> {
     pub timers: StageTimers,
     half: HalfStep<D>,
     neighbors: NeighborList,
+    /// With variable h and summation density: h_i = η_i (m_i/ρ_i)^(1/D), η_i fixed at t = 0.
+    eta: Vec<f64>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -146,7 +148,14 @@ impl<const D: usize> Simulation<D> {
             timers: StageTimers::default(),
             half: HalfStep::default(),
             neighbors: NeighborList::default(),
+            eta: Vec::new(),
         };
+        if sim.adaptive_h() {
+            let p = &sim.particles;
+            sim.eta = (0..p.len())
+                .map(|i| p.h[i] / (p.m[i] / p.rho[i]).powf(1.0 / D as f64))
+                .collect();
+        }
         sim.evaluate();
         sim.check_physical()?;
         Ok(sim)
@@ -168,13 +177,16 @@ impl<const D: usize> Simulation<D> {
     fn evaluate_with<K: KernelShape>(&mut self) {
         let t0 = Instant::now();
         let (grid, perm) = neighbors::sort_by_cell(&mut self.particles);
-        if let Some(perm) = perm {
-            self.half.permute(&perm);
+        if let Some(perm) = &perm {
+            self.half.permute(perm);
         }
         self.neighbors = neighbors::find_neighbors(&self.particles, &grid);
         let t1 = Instant::now();
         if self.options.density == DensityMode::Summation {
             equations::summation_density::<D, K>(&mut self.particles, &self.neighbors);
+            if self.adaptive_h() {
+                self.update_h_from_density(perm.as_deref());
+            }
         }
         let t2 = Instant::now();
         equations::update_eos(&mut self.particles, &self.materials);
@@ -191,6 +203,27 @@ impl<const D: usize> Simulation<D> {
         self.timers.eos += (t3 - t2).as_secs_f64();
         self.timers.forces += (t4 - t3).as_secs_f64();
         self.timers.integration += t4.elapsed().as_secs_f64();
+    }
+
+    /// Variable h with summation density ties h to the density (Monaghan 2005 §4.1) instead of
+    /// integrating dh/dt, so that h and ρ cannot drift apart.
+    fn adaptive_h(&self) -> bool {
+        self.options.forces.variable_h && self.options.density == DensityMode::Summation
+    }
+
+    /// h_i = η_i (m_i/ρ_i)^(1/D), using the density just summed with the previous h (one fixed-
+    /// point iteration per step). `perm` is the reordering applied this step, if any.
+    fn update_h_from_density(&mut self, perm: Option<&[u32]>) {
+        if let Some(perm) = perm {
+            crate::sph::particles::apply(&mut self.eta, perm);
+        }
+        let p = &mut self.particles;
+        let inv_d = 1.0 / D as f64;
+        for i in 0..p.len() {
+            if !p.fixed[i] {
+                p.h[i] = self.eta[i] * (p.m[i] / p.rho[i]).powf(inv_d);
+            }
+        }
     }
 
     /// The step the next call to [`Simulation::step`] takes when it must not pass `t_limit`.
@@ -233,12 +266,25 @@ impl<const D: usize> Simulation<D> {
             }
         }
         let integrate_density = self.options.density == DensityMode::Continuity;
+        let integrate_h = self.options.forces.variable_h && self.options.forces.integrate_h;
         let t0 = Instant::now();
-        integrator::kick_drift(&mut self.particles, &mut self.half, dt, integrate_density);
+        integrator::kick_drift(
+            &mut self.particles,
+            &mut self.half,
+            dt,
+            integrate_density,
+            integrate_h,
+        );
         self.timers.integration += t0.elapsed().as_secs_f64();
         self.evaluate();
         let t1 = Instant::now();
-        integrator::kick(&mut self.particles, &self.half, dt, integrate_density);
+        integrator::kick(
+            &mut self.particles,
+            &self.half,
+            dt,
+            integrate_density,
+            integrate_h,
+        );
         self.timers.integration += t1.elapsed().as_secs_f64();
         self.time = if vote.criterion == Criterion::Output {
             t_limit

@@ -23,8 +23,11 @@ use rayon::prelude::*;
 pub struct ForceOptions {
     /// Artificial viscosity coefficients.
     pub viscosity: Viscosity,
-    /// Evolve h with dh/dt = −h/(Dρ) dρ/dt.
+    /// Variable smoothing length.
     pub variable_h: bool,
+    /// Integrate h with dh/dt = −h/(Dρ) dρ/dt (continuity density); with summation density h
+    /// is set from the density instead.
+    pub integrate_h: bool,
 }
 
 /// Summation density, equation (6). Fixed particles keep their density.
@@ -145,7 +148,7 @@ pub fn forces<const D: usize, K: KernelShape>(
         p.drhodt[i] = s.drho;
         p.mu_max[i] = s.mu_max;
         p.vrel_max[i] = s.vrel_max;
-        p.dhdt[i] = if opt.variable_h && !p.fixed[i] {
+        p.dhdt[i] = if opt.variable_h && opt.integrate_h && !p.fixed[i] {
             -p.h[i] / (dim * p.rho[i]) * s.drho
         } else {
             0.0

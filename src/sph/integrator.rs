@@ -43,6 +43,7 @@ pub fn kick_drift<const D: usize>(
     half: &mut HalfStep<D>,
     dt: f64,
     integrate_density: bool,
+    integrate_h: bool,
 ) {
     let n = p.len();
     half.v.resize(n, Vector::<D>::zeros());
@@ -76,13 +77,15 @@ pub fn kick_drift<const D: usize>(
             *eh = *e + dedt[i] * hdt;
             *e = *eh + dedt[i] * hdt;
         });
-    p.h.par_iter_mut()
-        .zip(half.h.par_iter_mut())
-        .enumerate()
-        .for_each(|(i, (h, hh))| {
-            *hh = *h + dhdt[i] * hdt;
-            *h = *hh + dhdt[i] * hdt;
-        });
+    if integrate_h {
+        p.h.par_iter_mut()
+            .zip(half.h.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (h, hh))| {
+                *hh = *h + dhdt[i] * hdt;
+                *h = *hh + dhdt[i] * hdt;
+            });
+    }
     if integrate_density {
         p.rho
             .par_iter_mut()
@@ -105,6 +108,7 @@ pub fn kick<const D: usize>(
     half: &HalfStep<D>,
     dt: f64,
     integrate_density: bool,
+    integrate_h: bool,
 ) {
     let hdt = 0.5 * dt;
     let fixed = &p.fixed;
@@ -119,9 +123,11 @@ pub fn kick<const D: usize>(
             *e = half.e[i] + dedt[i] * hdt;
         }
     });
-    p.h.par_iter_mut().enumerate().for_each(|(i, h)| {
-        *h = half.h[i] + dhdt[i] * hdt;
-    });
+    if integrate_h {
+        p.h.par_iter_mut().enumerate().for_each(|(i, h)| {
+            *h = half.h[i] + dhdt[i] * hdt;
+        });
+    }
     if integrate_density {
         p.rho.par_iter_mut().enumerate().for_each(|(i, rho)| {
             if !fixed[i] {

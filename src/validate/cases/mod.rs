@@ -1,0 +1,68 @@
+//! The verification cases of `breakup validate`, one file each.
+
+mod flyer_plate;
+mod noh;
+mod sedov;
+mod sod;
+
+use super::{Case, Row};
+use crate::sim::Simulation;
+
+/// Every case, in run order.
+pub fn all() -> Vec<Case> {
+    vec![
+        Case {
+            name: "sod",
+            about: "1D Sod shock tube against the exact Riemann solution",
+            run: sod::run,
+        },
+        Case {
+            name: "noh",
+            about: "1D planar Noh implosion against the exact solution",
+            run: noh::run,
+        },
+        Case {
+            name: "sedov",
+            about: "2D cylindrical Sedov-Taylor blast: shock radius against the similarity solution",
+            run: sedov::run,
+        },
+        Case {
+            name: "flyer_plate",
+            about: "1D symmetric plate impacts (Al 2024 at 1 and 6.7 km/s, Ta at 1 km/s) against Rankine-Hugoniot",
+            run: flyer_plate::run,
+        },
+    ]
+}
+
+/// A row of a case's table from a finished run.
+pub(crate) struct RowBuilder<'a, const D: usize> {
+    pub case: &'static str,
+    pub resolution: String,
+    pub sim: &'a Simulation<D>,
+    pub wall_s: f64,
+}
+
+impl<const D: usize> RowBuilder<'_, D> {
+    /// A row for `metric` whose `value` passes when `pass` holds (the tolerance is reported).
+    pub fn row(&self, metric: &str, value: f64, tolerance: f64, pass: bool) -> Row {
+        Row {
+            case: self.case.into(),
+            resolution: self.resolution.clone(),
+            metric: metric.into(),
+            value,
+            tolerance,
+            pass: pass && value.is_finite(),
+            wall_s: self.wall_s,
+            particles: self.sim.particles.len(),
+            steps: self.sim.step,
+        }
+    }
+}
+
+/// Moving (non-fixed) particle slots sorted by their first coordinate.
+pub(crate) fn sorted_by_x<const D: usize>(sim: &Simulation<D>) -> Vec<usize> {
+    let p = &sim.particles;
+    let mut idx: Vec<usize> = (0..p.len()).filter(|&i| !p.fixed[i]).collect();
+    idx.sort_by(|&a, &b| p.x[a][0].total_cmp(&p.x[b][0]));
+    idx
+}
