@@ -119,8 +119,8 @@ impl KernelShape for WendlandC2 {
         }
         let t = 1.0 - 0.5 * q;
         if dim == 1 {
-            // d/dq [t³ (1.5q + 1)] = −1.5 t² (1.5q + 1) + 1.5 t³ = −2.25 q t²
-            -2.25 * q * t * t
+            // d/dq [t³ (1.5q + 1)] = −1.5 t² (1.5q + 1) + 1.5 t³ = −3 q t²
+            -3.0 * q * t * t
         } else {
             // d/dq [t⁴ (2q + 1)] = −2 t³ (2q + 1) + 2 t⁴ = −5 q t³
             -5.0 * q * t * t * t

@@ -1,1 +1,6 @@
+mod conservation;
+mod decks;
 mod hdf5_readback;
+mod neighbors;
+mod runs;
+mod validation;

@@ -1,0 +1,94 @@
+//! Pair forces are antisymmetric: total momentum is conserved to round-off; and a run gives the
+//! same particles bit for bit on 1 and 2 threads.
+use super::neighbors::{cloud, Rng};
+use breakup::material::MaterialLibrary;
+use breakup::sph::equations::{forces, update_eos, ForceOptions};
+use breakup::sph::kernel::{CubicSpline, WendlandC2};
+use breakup::sph::neighbors::{find_neighbors, sort_by_cell};
+use breakup::sph::viscosity::Viscosity;
+use breakup::sph::Vector;
+
+fn momentum_rate<const D: usize, K: breakup::sph::kernel::KernelShape>() -> (f64, f64) {
+    let mut p = cloud::<D>(600, 7, 0.5);
+    let mut rng = Rng(99);
+    for i in 0..p.len() {
+        for k in 0..D {
+            p.v[i][k] = 100.0 * (rng.next_f64() - 0.5);
+        }
+        p.rho[i] = 2700.0 * (1.0 + 0.1 * rng.next_f64());
+        p.m[i] = 1e-3 * (1.0 + rng.next_f64());
+        p.e[i] = 1e5 * rng.next_f64();
+    }
+    let lib = MaterialLibrary::builtin().unwrap();
+    let mats = vec![lib.get("al2024").unwrap().clone()];
+    let (grid, _) = sort_by_cell(&mut p);
+    let nl = find_neighbors(&p, &grid);
+    update_eos(&mut p, &mats);
+    let opt = ForceOptions {
+        viscosity: Viscosity::default(),
+        variable_h: false,
+        integrate_h: false,
+    };
+    forces::<D, K>(&mut p, &nl, &opt);
+    let mut total = Vector::<D>::zeros();
+    let mut scale = 0.0;
+    for i in 0..p.len() {
+        total += p.dvdt[i] * p.m[i];
+        scale += (p.dvdt[i] * p.m[i]).norm();
+    }
+    (total.norm(), scale)
+}
+
+#[test]
+fn total_momentum_is_conserved_to_round_off() {
+    for (d, (err, scale)) in [
+        (1, momentum_rate::<1, CubicSpline>()),
+        (2, momentum_rate::<2, CubicSpline>()),
+        (3, momentum_rate::<3, CubicSpline>()),
+        (2, momentum_rate::<2, WendlandC2>()),
+    ] {
+        println!(
+            "{d}D: |Σ m a| = {err:.3e}, Σ |m a| = {scale:.3e}, ratio {:.3e}",
+            err / scale
+        );
+        assert!(scale > 0.0);
+        assert!(err <= 1e-12 * scale, "{d}D: {err} vs {scale}");
+    }
+}
+
+fn run_on(threads: usize) -> breakup::sph::Particles<2> {
+    let text = include_str!("../../decks/impact_2d.toml");
+    let path = std::path::Path::new("decks/impact_2d.toml");
+    let mut value = breakup::deck::parse_value(path, text).unwrap();
+    breakup::deck::set_key(&mut value, "bodies[0].spacing", toml::Value::from(5e-4)).unwrap();
+    breakup::deck::set_key(&mut value, "bodies[1].spacing", toml::Value::from(5e-4)).unwrap();
+    let deck = breakup::deck::from_value(path, value).unwrap();
+    let scene = breakup::deck::build_scene(path, deck).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut sim = breakup::validate::simulation::<2>(&scene).unwrap();
+        for _ in 0..40 {
+            sim.step(f64::INFINITY).unwrap();
+        }
+        sim.particles
+    })
+}
+
+#[test]
+fn one_thread_equals_two_threads_bit_for_bit() {
+    let a = run_on(1);
+    let b = run_on(2);
+    assert!(a.len() > 500);
+    assert_eq!(a.id, b.id);
+    for i in 0..a.len() {
+        for k in 0..2 {
+            assert_eq!(a.x[i][k].to_bits(), b.x[i][k].to_bits(), "x of slot {i}");
+            assert_eq!(a.v[i][k].to_bits(), b.v[i][k].to_bits(), "v of slot {i}");
+        }
+        assert_eq!(a.rho[i].to_bits(), b.rho[i].to_bits());
+        assert_eq!(a.e[i].to_bits(), b.e[i].to_bits());
+    }
+}

@@ -1,0 +1,64 @@
+//! `decks/reference.toml` and every shipped deck parse and build; each malformed deck in
+//! `tests/fixtures/bad_decks/` gives an error naming its file and the key its first line names
+//! (`# expect: <key>`), never a panic.
+use breakup::deck;
+use std::path::{Path, PathBuf};
+
+fn build(path: &Path) -> Result<usize, deck::DeckError> {
+    let (_, d) = deck::load(path)?;
+    let scene = deck::build_scene(path, d)?;
+    Ok(match scene.dimension() {
+        1 => scene.particles::<1>()?.len(),
+        2 => scene.particles::<2>()?.len(),
+        _ => scene.particles::<3>()?.len(),
+    })
+}
+
+fn tomls(dir: &str) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn reference_deck_and_shipped_decks_parse_and_build() {
+    let n = build(Path::new("decks/reference.toml")).unwrap_or_else(|e| panic!("{e}"));
+    assert!(n > 0);
+    for path in tomls("decks").into_iter().chain(
+        ["sod", "noh", "sedov", "flyer_plate"]
+            .iter()
+            .map(|c| PathBuf::from(format!("validation/{c}/deck.toml"))),
+    ) {
+        let n = build(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        println!("{}: {n} particles", path.display());
+        assert!(n > 0);
+    }
+}
+
+#[test]
+fn each_bad_deck_names_its_file_and_key() {
+    let bad = tomls("tests/fixtures/bad_decks");
+    assert!(bad.len() >= 10, "fixtures missing");
+    for path in bad {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let key = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# expect: "))
+            .unwrap_or_else(|| panic!("{} lacks its `# expect:` line", path.display()))
+            .trim()
+            .to_string();
+        let err = match build(&path) {
+            Ok(_) => panic!("{} was accepted", path.display()),
+            Err(e) => e.to_string(),
+        };
+        println!("{}: {err}", path.display());
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(err.contains(&name), "error does not name the file: {err}");
+        assert!(err.contains(&key), "error does not name `{key}`: {err}");
+    }
+}
