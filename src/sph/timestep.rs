@@ -7,6 +7,7 @@
 //!   not penalised for its speed);
 //! - `viscosity`: C h_i / (c_i + 1.2 (α c_i + β max_j |μ_ij|));
 //! - `acceleration`: C_a √(h_i / |a_i|);
+//!
 //! and two that are not particle votes: `growth` (dt may grow by at most a factor per step) and
 //! `output` (the step is shortened to land exactly on an output or end time).
 
