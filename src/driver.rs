@@ -10,6 +10,7 @@ use crate::io::atomic::write_atomic;
 use crate::io::snapshot::{FieldData, Frame, SnapshotWriter};
 use crate::io::IoError;
 use crate::sim::{Energy, SimError, Simulation, StageTimers};
+use crate::sph::timestep::Criterion;
 use crate::sph::Particles;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -64,6 +65,8 @@ pub struct RunSummary {
     pub momentum_abs_error: f64,
     /// Steps limited by each criterion.
     pub dt_limiter_counts: BTreeMap<String, u64>,
+    /// The smallest particle-limited step of the run and what set it.
+    pub dt_min: Option<DtLimiter>,
     /// Initial energy budget.
     pub energy_initial: Energy,
     /// Final energy budget.
@@ -82,6 +85,21 @@ pub struct RunSummary {
     pub error: Option<String>,
     /// Output directory, if outputs were written.
     pub out_dir: Option<String>,
+}
+
+/// A time step and the particle, material and criterion that set it.
+#[derive(Clone, Debug, Serialize)]
+pub struct DtLimiter {
+    /// The step, s.
+    pub dt_s: f64,
+    /// Criterion (`cfl`, `viscosity`, `acceleration`).
+    pub criterion: String,
+    /// Particle id.
+    pub particle: u64,
+    /// Material name.
+    pub material: String,
+    /// Simulated time of the step, s.
+    pub time_s: f64,
 }
 
 /// One snapshot of the particles, in id order.
@@ -187,14 +205,37 @@ pub fn run_scene<const D: usize>(
     let max_steps = scene.deck.simulation.max_steps.unwrap_or(u64::MAX);
     let start = Instant::now();
     let mut error = None;
+    let mut dt_min: Option<DtLimiter> = None;
     'outer: for &t_out in &scene.output_times {
         while sim.time < t_out {
             if sim.step >= max_steps {
                 break 'outer;
             }
-            if let Err(e) = sim.step(t_out) {
-                error = Some(e);
-                break 'outer;
+            let t = sim.time;
+            match sim.step(t_out) {
+                Err(e) => {
+                    error = Some(e);
+                    break 'outer;
+                }
+                Ok(v) => {
+                    let particle_vote = matches!(
+                        v.criterion,
+                        Criterion::Cfl | Criterion::Viscosity | Criterion::Acceleration
+                    );
+                    if particle_vote && dt_min.as_ref().is_none_or(|m| v.dt < m.dt_s) {
+                        dt_min = Some(DtLimiter {
+                            dt_s: v.dt,
+                            criterion: v.criterion.name().into(),
+                            particle: v.particle,
+                            material: scene
+                                .material_names
+                                .get(v.material as usize)
+                                .cloned()
+                                .unwrap_or_default(),
+                            time_s: t,
+                        });
+                    }
+                }
             }
         }
         if let Some(w) = writer.as_mut() {
@@ -228,6 +269,7 @@ pub fn run_scene<const D: usize>(
             .iter()
             .map(|(k, v)| (k.name().to_string(), *v))
             .collect(),
+        dt_min,
         energy_initial: e0,
         energy_final: e1,
         momentum_initial: to_vec(p0),
