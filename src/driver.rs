@@ -147,6 +147,38 @@ pub fn frame<const D: usize>(
             out.push((name.to_string(), make()));
         }
     }
+    if let Some(st) = &p.stress {
+        if want("deviatoric_stress") {
+            out.push((
+                "deviatoric_stress".into(),
+                FieldData::F64 {
+                    // Row-major D×D per particle.
+                    data: order
+                        .iter()
+                        .flat_map(|&i| {
+                            let s = st.s[i];
+                            (0..D).flat_map(move |r| (0..D).map(move |c| s[(r, c)]))
+                        })
+                        .collect(),
+                    shape: vec![p.len(), D, D],
+                },
+            ));
+        }
+        if D == 2 && want("deviatoric_stress_zz") {
+            out.push((
+                "deviatoric_stress_zz".into(),
+                FieldData::scalar(
+                    order
+                        .iter()
+                        .map(|&i| crate::sph::stress::s_zz(&st.s[i]))
+                        .collect(),
+                ),
+            ));
+        }
+        if want("plastic_strain") {
+            out.push(("plastic_strain".into(), scalar(&st.eps_p)));
+        }
+    }
     Frame {
         time,
         step,

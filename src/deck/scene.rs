@@ -12,6 +12,7 @@ use crate::material::{Material, MaterialLibrary};
 use crate::sim::SphOptions;
 use crate::sph::equations::ForceOptions;
 use crate::sph::particles::NewParticle;
+use crate::sph::solid::SolidOptions;
 use crate::sph::timestep::TimestepOptions;
 use crate::sph::{Particles, Vector};
 use std::path::{Path, PathBuf};
@@ -27,6 +28,9 @@ pub const FIELDS: &[&str] = &[
     "pressure",
     "internal_energy",
     "smoothing_length",
+    "deviatoric_stress",
+    "deviatoric_stress_zz",
+    "plastic_strain",
 ];
 
 /// A deck checked against everything that does not need the particles built.
@@ -203,6 +207,25 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
         };
         body_materials.push((mat, fill));
         check_body(file, b, body, sim.dimension)?;
+    }
+    for (k, m) in materials.iter().enumerate() {
+        if let Some(st) = &m.strength {
+            st.resolve(m).map_err(|e| DeckError::Invalid {
+                file: file.to_path_buf(),
+                key: format!("materials.{}.strength", material_names[k]),
+                message: e.to_string(),
+            })?;
+        }
+    }
+    if let Some(a) = &sph.artificial_stress {
+        if !(a.epsilon > 0.0 && a.epsilon < 1.0 && a.n > 0.0) {
+            return Err(err(
+                file,
+                "sph.artificial_stress",
+                "0 < epsilon < 1 and n > 0",
+                format!("epsilon = {}, n = {}", a.epsilon, a.n),
+            ));
+        }
     }
     for (s, source) in deck.sources.iter().enumerate() {
         let Source::PointEnergy {
@@ -452,6 +475,10 @@ impl Scene {
                 cfl: sim.cfl,
                 acceleration_factor: sim.acceleration_factor,
                 max_growth: sim.max_dt_growth,
+            },
+            solid: SolidOptions {
+                corrected_gradient: s.corrected_gradient,
+                artificial_stress: s.artificial_stress,
             },
         }
     }

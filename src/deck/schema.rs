@@ -4,6 +4,7 @@
 //! through [`crate::units::de`].
 
 use crate::sim::DensityMode;
+use crate::sph::solid::ArtificialStress;
 use crate::sph::viscosity::Viscosity;
 use crate::sph::Kernel;
 use crate::units::de;
@@ -94,6 +95,13 @@ pub struct SphSection {
     /// Monaghan–Gingold artificial viscosity.
     #[serde(default)]
     pub viscosity: Viscosity,
+    /// Correct the velocity gradient of solids with the kernel-gradient matrix
+    /// (Randles–Libersky / Bonet–Lok); default false.
+    #[serde(default)]
+    pub corrected_gradient: bool,
+    /// Monaghan's artificial stress against the tensile instability of solids; present = on.
+    #[serde(default)]
+    pub artificial_stress: Option<ArtificialStress>,
 }
 
 impl Default for SphSection {
@@ -105,6 +113,8 @@ impl Default for SphSection {
             density: DensityMode::default(),
             variable_h: false,
             viscosity: Viscosity::default(),
+            corrected_gradient: false,
+            artificial_stress: None,
         }
     }
 }

@@ -11,6 +11,7 @@
 
 pub mod eos;
 mod library;
+pub mod strength;
 
 pub use eos::Eos;
 pub use library::{format_library, MaterialLibrary};
@@ -124,6 +125,10 @@ pub struct Material {
         skip_serializing_if = "Option::is_none"
     )]
     pub specific_heat: Option<f64>,
+    /// Strength model (`strength = { model = "elastic_plastic" }`); none for a fluid, so a scene
+    /// without solids runs no strength code.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strength: Option<strength::Strength>,
     /// Where every number came from.
     pub source: String,
     /// Caveats: unverified, gap, proxy (absent when every number is verified).

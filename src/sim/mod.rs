@@ -6,11 +6,14 @@
 //! integrated by continuity), artificial viscosity only when α or β is non-zero, dh/dt only with
 //! variable h. Each stage is timed for `breakup bench` and `summary.json`.
 
+use crate::material::strength::StrengthParams;
 use crate::material::Material;
 use crate::sph::equations::{self, ForceOptions};
 use crate::sph::integrator::{self, HalfStep};
 use crate::sph::kernel::{CubicSpline, Kernel, KernelShape, WendlandC2};
 use crate::sph::neighbors::{self, NeighborList};
+use crate::sph::solid::{self, SolidOptions};
+use crate::sph::stress::{self, StressFields};
 use crate::sph::timestep::{self, Criterion, DtVote, TimestepOptions};
 use crate::sph::Particles;
 use serde::{Deserialize, Serialize};
@@ -40,6 +43,8 @@ pub struct SphOptions {
     pub forces: ForceOptions,
     /// Time-step coefficients.
     pub timestep: TimestepOptions,
+    /// Velocity-gradient correction and artificial stress (solids only).
+    pub solid: SolidOptions,
 }
 
 /// Wall time spent in each stage, s.
@@ -60,6 +65,14 @@ pub struct StageTimers {
 /// A run that cannot go on.
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum SimError {
+    /// A material's strength constants are unusable.
+    #[error("material `{material}`: {message}")]
+    Material {
+        /// Material name.
+        material: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A field became non-finite or a density non-positive.
     #[error("non-physical state at step {step} (t = {time:.6e} s): particle {particle} of material `{material}` has {field} = {value}")]
     NonPhysical {
@@ -126,15 +139,42 @@ pub struct Simulation<const D: usize> {
     neighbors: NeighborList,
     /// With variable h and summation density: h_i = η_i (m_i/ρ_i)^(1/D), η_i fixed at t = 0.
     eta: Vec<f64>,
+    /// Strength constants per material (`None` for fluids); empty when no material has strength.
+    strength: Vec<Option<StrengthParams>>,
 }
 
 impl<const D: usize> Simulation<D> {
     /// Builds the simulation and evaluates the derivatives at t = 0.
     pub fn new(
-        particles: Particles<D>,
+        mut particles: Particles<D>,
         materials: Vec<Material>,
         options: SphOptions,
     ) -> Result<Self, SimError> {
+        let mut strength = Vec::new();
+        for m in &materials {
+            let s = match &m.strength {
+                Some(s) => Some(s.resolve(m).map_err(|e| SimError::Material {
+                    material: m.name.clone(),
+                    message: e.to_string(),
+                })?),
+                None => None,
+            };
+            strength.push(s);
+        }
+        if strength.iter().any(Option::is_some) {
+            if particles.stress.is_none() {
+                let spacing = (0..particles.len())
+                    .map(|i| {
+                        let rho0 = materials[particles.material[i] as usize].rho0;
+                        (particles.m[i] / rho0).powf(1.0 / D as f64)
+                    })
+                    .collect();
+                particles.stress = Some(StressFields::new(spacing));
+            }
+        } else {
+            strength.clear();
+            particles.stress = None;
+        }
         let mut sim = Simulation {
             particles,
             materials,
@@ -149,6 +189,7 @@ impl<const D: usize> Simulation<D> {
             half: HalfStep::default(),
             neighbors: NeighborList::default(),
             eta: Vec::new(),
+            strength,
         };
         if sim.adaptive_h() {
             let p = &sim.particles;
@@ -191,7 +232,32 @@ impl<const D: usize> Simulation<D> {
         let t2 = Instant::now();
         equations::update_eos(&mut self.particles, &self.materials);
         let t3 = Instant::now();
-        equations::forces::<D, K>(&mut self.particles, &self.neighbors, &self.options.forces);
+        match self.particles.stress.take() {
+            None => equations::forces::<D, K>(
+                &mut self.particles,
+                &self.neighbors,
+                &self.options.forces,
+            ),
+            Some(mut st) => {
+                let p = &mut self.particles;
+                stress::add_shear_to_sound_speed(&mut p.c, &p.rho, &p.material, &self.strength);
+                solid::velocity_gradient::<D, K>(
+                    p,
+                    &mut st,
+                    &self.neighbors,
+                    self.options.solid.corrected_gradient,
+                );
+                stress::update_stress_rates(&mut st, &p.material, &p.fixed, &self.strength);
+                solid::solid_forces::<D, K>(
+                    p,
+                    &st,
+                    &self.neighbors,
+                    &self.options.forces,
+                    &self.options.solid,
+                );
+                p.stress = Some(st);
+            }
+        }
         let t4 = Instant::now();
         self.next_vote = timestep::vote(
             &self.particles,
@@ -203,6 +269,19 @@ impl<const D: usize> Simulation<D> {
         self.timers.eos += (t3 - t2).as_secs_f64();
         self.timers.forces += (t4 - t3).as_secs_f64();
         self.timers.integration += t4.elapsed().as_secs_f64();
+    }
+
+    /// Radial return of the deviatoric stress (no-op without strength).
+    fn plastic_return(&mut self, accumulate: bool) {
+        let p = &mut self.particles;
+        if let Some(st) = p.stress.as_mut() {
+            stress::plastic_return(st, &p.material, &p.e, &self.strength, accumulate);
+        }
+    }
+
+    /// Strength constants per material (empty when the scene has no solid).
+    pub fn strength_table(&self) -> &[Option<StrengthParams>] {
+        &self.strength
     }
 
     /// Variable h with summation density ties h to the density (Monaghan 2005 §4.1) instead of
@@ -275,6 +354,7 @@ impl<const D: usize> Simulation<D> {
             integrate_density,
             integrate_h,
         );
+        self.plastic_return(false);
         self.timers.integration += t0.elapsed().as_secs_f64();
         self.evaluate();
         let t1 = Instant::now();
@@ -285,6 +365,7 @@ impl<const D: usize> Simulation<D> {
             integrate_density,
             integrate_h,
         );
+        self.plastic_return(true);
         self.timers.integration += t1.elapsed().as_secs_f64();
         self.time = if vote.criterion == Criterion::Output {
             t_limit
@@ -353,11 +434,16 @@ impl<const D: usize> Simulation<D> {
 
     /// Kinetic, internal and total energy, J.
     pub fn energy(&self) -> Energy {
-        let kinetic = self.particles.kinetic_energy();
-        let internal = self.particles.internal_energy();
+        let p = &self.particles;
+        let kinetic = p.kinetic_energy();
+        let internal = p.internal_energy();
+        let elastic = p.stress.as_ref().map_or(0.0, |st| {
+            stress::elastic_energy(st, &p.m, &p.rho, &p.material, &self.strength)
+        });
         Energy {
             kinetic,
             internal,
+            elastic,
             total: kinetic + internal,
         }
     }
@@ -370,6 +456,9 @@ pub struct Energy {
     pub kinetic: f64,
     /// Σ m e.
     pub internal: f64,
+    /// Σ (m/ρ) S:S/(4G), the deviatoric elastic energy: a part of `internal` (the energy
+    /// equation carries the deviatoric work), reported for information.
+    pub elastic: f64,
     /// kinetic + internal.
     pub total: f64,
 }

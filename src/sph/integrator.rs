@@ -86,6 +86,20 @@ pub fn kick_drift<const D: usize>(
                 *h = *hh + dhdt[i] * hdt;
             });
     }
+    if let Some(st) = p.stress.as_mut() {
+        let dsdt = &st.dsdt;
+        st.s.par_iter_mut()
+            .zip(st.s_half.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (s, sh))| {
+                if fixed[i] {
+                    *sh = *s;
+                    return;
+                }
+                *sh = *s + dsdt[i] * hdt;
+                *s = *sh + dsdt[i] * hdt;
+            });
+    }
     if integrate_density {
         p.rho
             .par_iter_mut()
@@ -126,6 +140,14 @@ pub fn kick<const D: usize>(
     if integrate_h {
         p.h.par_iter_mut().enumerate().for_each(|(i, h)| {
             *h = half.h[i] + dhdt[i] * hdt;
+        });
+    }
+    if let Some(st) = p.stress.as_mut() {
+        let (dsdt, s_half) = (&st.dsdt, &st.s_half);
+        st.s.par_iter_mut().enumerate().for_each(|(i, s)| {
+            if !fixed[i] {
+                *s = s_half[i] + dsdt[i] * hdt;
+            }
         });
     }
     if integrate_density {

@@ -4,6 +4,8 @@ pub mod integrator;
 pub mod kernel;
 pub mod neighbors;
 pub mod particles;
+pub mod solid;
+pub mod stress;
 pub mod timestep;
 pub mod viscosity;
 

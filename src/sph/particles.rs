@@ -49,6 +49,8 @@ pub struct Particles<const D: usize> {
     pub mu_max: Vec<f64>,
     /// Largest |v_i − v_j| over the particle's neighbours (time-step vote), m/s.
     pub vrel_max: Vec<f64>,
+    /// Strength fields, present only when a material of the scene has strength.
+    pub stress: Option<super::stress::StressFields<D>>,
 }
 
 /// Reorders `v` so that new slot `k` holds old slot `perm[k]` (for arrays kept beside the
@@ -138,6 +140,9 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.dhdt, perm);
         apply(&mut self.mu_max, perm);
         apply(&mut self.vrel_max, perm);
+        if let Some(st) = self.stress.as_mut() {
+            st.permute(perm);
+        }
     }
 
     /// Total mass, kg.

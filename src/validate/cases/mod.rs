@@ -1,5 +1,6 @@
 //! The verification cases of `breakup validate`, one file each.
 
+mod elastic_plastic_piston;
 mod flyer_plate;
 mod noh;
 mod sedov;
@@ -30,6 +31,11 @@ pub fn all() -> Vec<Case> {
             name: "flyer_plate",
             about: "1D symmetric plate impacts (Al 2024 at 1 and 6.7 km/s, Ta at 1 km/s) against Rankine-Hugoniot",
             run: flyer_plate::run,
+        },
+        Case {
+            name: "elastic_plastic_piston",
+            about: "1D elastic-plastic piston against LANL ExactPack (precursor, plastic wave, plastic stress)",
+            run: elastic_plastic_piston::run,
         },
     ]
 }

@@ -1,0 +1,264 @@
+//! The pair loops of solids: the velocity gradient (with the optional Randles–Libersky /
+//! Bonet–Lok correction), Monaghan's artificial stress, and momentum and energy with the full
+//! Cauchy stress σ = −p I + S (Libersky & Petschek 1991; Gray, Monaghan & Swift 2001).
+//!
+//! - Velocity gradient: L_i = [Σ_j V_j (v_j − v_i) ⊗ ∇_i W_ij] · B_i⁻¹ with
+//!   B_i = Σ_j V_j (x_j − x_i) ⊗ ∇_i W_ij when corrected (exact for linear fields), else B = I.
+//!   V_j = m_j/ρ_j. The correction is applied to L only, never to the momentum equation, so
+//!   momentum stays conserved to round-off.
+//! - Momentum: dv_i/dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I + f_ij^n (R_i + R_j)) ∇_i W_ij.
+//! - Energy: de_i/dt = −Σ_j m_j v_ij · (σ_i/ρ_i²) ∇_i W_ij + ½ Σ_j m_j Π_ij v_ij · ∇_i W_ij
+//!   − ½ Σ_j m_j f_ij^n v_ij · (R_i + R_j) ∇_i W_ij, which conserves total energy exactly with
+//!   the momentum equation above (for σ = −pI it is the paper's eq. 8).
+//! - Artificial stress (Gray et al. 2001): in the principal frame of σ_i, R_i = −ε σ_a/ρ_i² for
+//!   each tensile principal stress σ_a > 0, else 0; f_ij = W(r_ij)/W(Δp), with Δp the initial
+//!   spacing; defaults ε = 0.3, n = 4.
+
+use super::equations::ForceOptions;
+use super::kernel::KernelShape;
+use super::neighbors::NeighborList;
+use super::particles::{Particles, Vector};
+use super::stress::{Matrix, StressFields};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// `[sph.artificial_stress]`: Monaghan's cure of the tensile instability.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArtificialStress {
+    /// ε, the fraction of the tensile stress; default 0.3 (Gray et al. 2001).
+    #[serde(default = "default_eps")]
+    pub epsilon: f64,
+    /// n, the exponent of f_ij = W(r)/W(Δp); default 4 (Gray et al. 2001).
+    #[serde(default = "default_n")]
+    pub n: f64,
+}
+
+fn default_eps() -> f64 {
+    0.3
+}
+fn default_n() -> f64 {
+    4.0
+}
+
+impl Default for ArtificialStress {
+    fn default() -> Self {
+        ArtificialStress {
+            epsilon: default_eps(),
+            n: default_n(),
+        }
+    }
+}
+
+/// Options of the solid pair loops.
+#[derive(Clone, Copy, Debug)]
+pub struct SolidOptions {
+    /// Kernel-gradient correction of the velocity gradient.
+    pub corrected_gradient: bool,
+    /// Artificial stress, when enabled.
+    pub artificial_stress: Option<ArtificialStress>,
+}
+
+/// The full stress σ = −p I + S of a particle (S zero for fluids).
+#[inline]
+fn sigma<const D: usize>(p: f64, s: &Matrix<D>) -> Matrix<D> {
+    s - Matrix::<D>::identity() * p
+}
+
+/// L_i for every particle (strength particles use it; fluids get it for free in this loop).
+pub fn velocity_gradient<const D: usize, K: KernelShape>(
+    p: &Particles<D>,
+    st: &mut StressFields<D>,
+    nl: &NeighborList,
+    corrected: bool,
+) {
+    let (x, v, m, rho, h) = (&p.x, &p.v, &p.m, &p.rho, &p.h);
+    st.grad_v.par_iter_mut().enumerate().for_each(|(i, gv)| {
+        let mut a = Matrix::<D>::zeros();
+        let mut b = Matrix::<D>::zeros();
+        for &j in nl.of(i) {
+            let j = j as usize;
+            let dx = x[i] - x[j];
+            let r2 = dx.norm_squared();
+            if r2 == 0.0 {
+                continue;
+            }
+            let r = r2.sqrt();
+            let grad = dx * (K::dw_dr(r, 0.5 * (h[i] + h[j]), D) / r);
+            let vol = m[j] / rho[j];
+            a += (v[j] - v[i]) * grad.transpose() * vol;
+            if corrected {
+                b += (-dx) * grad.transpose() * vol;
+            }
+        }
+        *gv = if corrected {
+            match b.try_inverse() {
+                Some(bi) if bi.iter().all(|c| c.is_finite()) => a * bi,
+                _ => a,
+            }
+        } else {
+            a
+        };
+    });
+}
+
+/// R_i of the artificial stress for every particle.
+fn artificial_stress_tensors<const D: usize>(
+    p: &Particles<D>,
+    st: &StressFields<D>,
+    eps: f64,
+) -> Vec<Matrix<D>> {
+    (0..p.len())
+        .into_par_iter()
+        .map(|i| {
+            let sig = sigma(p.p[i], &st.s[i]);
+            let (lam, q) = symmetric_eigen(sig);
+            let mut r = Matrix::<D>::zeros();
+            let rho2 = p.rho[i] * p.rho[i];
+            for a in 0..D {
+                if lam[a] > 0.0 {
+                    let qa = q.column(a);
+                    r -= qa * qa.transpose() * (eps * lam[a] / rho2);
+                }
+            }
+            r
+        })
+        .collect()
+}
+
+/// Eigenvalues and eigenvectors (columns) of a symmetric D×D matrix by cyclic Jacobi rotations
+/// (Golub & Van Loan §8.5), exact to round-off for D ≤ 3 within a few sweeps.
+pub fn symmetric_eigen<const D: usize>(mut a: Matrix<D>) -> (Vector<D>, Matrix<D>) {
+    let mut q = Matrix::<D>::identity();
+    for _ in 0..16 {
+        let off: f64 = (0..D)
+            .flat_map(|i| (0..D).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| a[(i, j)] * a[(i, j)])
+            .sum();
+        if off <= 1e-30 * a.norm_squared().max(f64::MIN_POSITIVE) {
+            break;
+        }
+        for pi in 0..D {
+            for qi in pi + 1..D {
+                let apq = a[(pi, qi)];
+                if apq == 0.0 {
+                    continue;
+                }
+                let theta = (a[(qi, qi)] - a[(pi, pi)]) / (2.0 * apq);
+                let sign = if theta >= 0.0 { 1.0 } else { -1.0 };
+                let t = sign / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                let mut rot = Matrix::<D>::identity();
+                rot[(pi, pi)] = c;
+                rot[(qi, qi)] = c;
+                rot[(pi, qi)] = s;
+                rot[(qi, pi)] = -s;
+                a = rot.transpose() * a * rot;
+                q *= rot;
+            }
+        }
+    }
+    (Vector::<D>::from_fn(|k, _| a[(k, k)]), q)
+}
+
+struct Sums<const D: usize> {
+    a: Vector<D>,
+    de: f64,
+    drho: f64,
+    mu_max: f64,
+    vrel_max: f64,
+}
+
+/// Momentum, energy and continuity with the full stress; fills the same derivative fields as
+/// [`super::equations::forces`]. Fixed particles receive no derivatives.
+pub fn solid_forces<const D: usize, K: KernelShape>(
+    p: &mut Particles<D>,
+    st: &StressFields<D>,
+    nl: &NeighborList,
+    opt: &ForceOptions,
+    solid: &SolidOptions,
+) {
+    let n = p.len();
+    let visc = opt.viscosity;
+    let visc_on = !visc.is_off();
+    let art = solid
+        .artificial_stress
+        .map(|a| (a, artificial_stress_tensors(p, st, a.epsilon)));
+    let sums: Vec<Sums<D>> = {
+        let (x, v, m, rho, pr, c, h, fixed) =
+            (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h, &p.fixed);
+        let sig: Vec<Matrix<D>> = (0..n)
+            .into_par_iter()
+            .map(|i| sigma(pr[i], &st.s[i]) / (rho[i] * rho[i]))
+            .collect();
+        (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut s = Sums {
+                    a: Vector::<D>::zeros(),
+                    de: 0.0,
+                    drho: 0.0,
+                    mu_max: 0.0,
+                    vrel_max: 0.0,
+                };
+                if fixed[i] {
+                    return s;
+                }
+                let (xi, vi, hi, ci, rhoi) = (x[i], v[i], h[i], c[i], rho[i]);
+                let sig_i = sig[i];
+                for &j in nl.of(i) {
+                    let j = j as usize;
+                    let dx = xi - x[j];
+                    let r2 = dx.norm_squared();
+                    if r2 == 0.0 {
+                        continue;
+                    }
+                    let r = r2.sqrt();
+                    let hij = 0.5 * (hi + h[j]);
+                    let grad = dx * (K::dw_dr(r, hij, D) / r);
+                    let dv = vi - v[j];
+                    let mj = m[j];
+                    let mut t = sig_i + sig[j];
+                    let mut sym = Matrix::<D>::zeros();
+                    if visc_on {
+                        let (pij, mu) = visc.pi(
+                            dv.dot(&dx),
+                            r2,
+                            hij,
+                            0.5 * (ci + c[j]),
+                            0.5 * (rhoi + rho[j]),
+                        );
+                        sym -= Matrix::<D>::identity() * pij;
+                        s.mu_max = s.mu_max.max(-mu);
+                    }
+                    if let Some((a, r_t)) = &art {
+                        let dp = 0.5 * (st.spacing[i] + st.spacing[j]);
+                        let f = K::w(r, hij, D) / K::w(dp, hij, D);
+                        sym += (r_t[i] + r_t[j]) * f.powf(a.n);
+                    }
+                    t += sym;
+                    s.a += t * grad * mj;
+                    s.de -= mj * dv.dot(&((sig_i + sym * 0.5) * grad));
+                    s.drho += mj * dv.dot(&grad);
+                    s.vrel_max = s.vrel_max.max(dv.norm_squared());
+                }
+                s.vrel_max = s.vrel_max.sqrt();
+                s
+            })
+            .collect()
+    };
+    let dim = D as f64;
+    for (i, s) in sums.into_iter().enumerate() {
+        p.dvdt[i] = s.a;
+        p.dedt[i] = s.de;
+        p.drhodt[i] = s.drho;
+        p.mu_max[i] = s.mu_max;
+        p.vrel_max[i] = s.vrel_max;
+        p.dhdt[i] = if opt.variable_h && opt.integrate_h && !p.fixed[i] {
+            -p.h[i] / (dim * p.rho[i]) * s.drho
+        } else {
+            0.0
+        };
+    }
+}

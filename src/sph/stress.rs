@@ -1,0 +1,193 @@
+//! Deviatoric stress of solids: the fields, Hooke's law with the Jaumann rate, and the von Mises
+//! radial return (Wilkins 1964; Libersky & Petschek 1991; Libersky et al. 1993).
+//!
+//! Conventions. The Cauchy stress is σ = −p I + S with S the deviatoric stress, of which the
+//! particles carry the in-plane D×D block. The out-of-plane components follow from the
+//! kinematics: 2D is plane strain (ε_zz = 0) and 1D is uniaxial strain (ε_yy = ε_zz = 0), so with
+//! S traceless in 3D, S_zz = −(S_xx + S_yy) in 2D and S_yy = S_zz = −S_xx/2 in 1D. Those
+//! components enter J2 = ½ S:S, so the yield criterion √(3 J2) ≤ Y is the 3D one.
+//!
+//! Stress rate (Jaumann): Ṡ = 2G (ε̇ − ⅓ tr ε̇ I) + Ω S − S Ω, with ε̇ = ½(L + Lᵀ),
+//! Ω = ½(L − Lᵀ), L_αβ = ∂v_α/∂x_β.
+
+use super::particles::apply;
+use crate::material::strength::StrengthParams;
+use nalgebra::SMatrix;
+use rayon::prelude::*;
+
+/// A D×D matrix of `f64`.
+pub type Matrix<const D: usize> = SMatrix<f64, D, D>;
+
+/// The strength fields of the particles (allocated only when a material has strength).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StressFields<const D: usize> {
+    /// In-plane deviatoric stress S, Pa.
+    pub s: Vec<Matrix<D>>,
+    /// dS/dt, Pa/s.
+    pub dsdt: Vec<Matrix<D>>,
+    /// S at the half step (integrator).
+    pub s_half: Vec<Matrix<D>>,
+    /// Equivalent plastic strain ε_p.
+    pub eps_p: Vec<f64>,
+    /// Equivalent strain rate √(⅔ ε̇':ε̇'), 1/s (for rate-dependent yield).
+    pub eps_dot: Vec<f64>,
+    /// Velocity gradient L (corrected when the deck asks for it), 1/s.
+    pub grad_v: Vec<Matrix<D>>,
+    /// Initial particle spacing Δp = (m/ρ0)^(1/D), m (artificial stress).
+    pub spacing: Vec<f64>,
+}
+
+impl<const D: usize> StressFields<D> {
+    /// Zeroed fields for `n` particles with their initial spacings.
+    pub fn new(spacing: Vec<f64>) -> Self {
+        let n = spacing.len();
+        StressFields {
+            s: vec![Matrix::<D>::zeros(); n],
+            dsdt: vec![Matrix::<D>::zeros(); n],
+            s_half: vec![Matrix::<D>::zeros(); n],
+            eps_p: vec![0.0; n],
+            eps_dot: vec![0.0; n],
+            grad_v: vec![Matrix::<D>::zeros(); n],
+            spacing,
+        }
+    }
+
+    /// Reorders like the particles.
+    pub fn permute(&mut self, perm: &[u32]) {
+        apply(&mut self.s, perm);
+        apply(&mut self.dsdt, perm);
+        apply(&mut self.s_half, perm);
+        apply(&mut self.eps_p, perm);
+        apply(&mut self.eps_dot, perm);
+        apply(&mut self.grad_v, perm);
+        apply(&mut self.spacing, perm);
+    }
+}
+
+/// The implied out-of-plane diagonal components of a traceless tensor whose in-plane block is
+/// `m` (see the module doc): their sum of squares.
+#[inline]
+fn out_of_plane_sq<const D: usize>(m: &Matrix<D>) -> f64 {
+    match D {
+        1 => 0.5 * m[(0, 0)] * m[(0, 0)],
+        2 => {
+            let zz = -(m[(0, 0)] + m[(1, 1)]);
+            zz * zz
+        }
+        _ => 0.0,
+    }
+}
+
+/// The out-of-plane deviatoric stress S_zz (2D) or S_yy = S_zz (1D); 0 in 3D.
+#[inline]
+pub fn s_zz<const D: usize>(s: &Matrix<D>) -> f64 {
+    match D {
+        1 => -0.5 * s[(0, 0)],
+        2 => -(s[(0, 0)] + s[(1, 1)]),
+        _ => 0.0,
+    }
+}
+
+/// J2 = ½ S:S including the out-of-plane components.
+#[inline]
+pub fn j2<const D: usize>(s: &Matrix<D>) -> f64 {
+    0.5 * (s.norm_squared() + out_of_plane_sq(s))
+}
+
+/// Hooke's law with the Jaumann rate, and the equivalent strain rate.
+#[inline]
+pub fn stress_rate<const D: usize>(l: &Matrix<D>, s: &Matrix<D>, g: f64) -> (Matrix<D>, f64) {
+    let eps = (l + l.transpose()) * 0.5;
+    let omega = (l - l.transpose()) * 0.5;
+    let dev = eps - Matrix::<D>::identity() * (eps.trace() / 3.0);
+    let eps_dot = (2.0 / 3.0 * (dev.norm_squared() + out_of_plane_sq(&dev))).sqrt();
+    (dev * (2.0 * g) + omega * s - s * omega, eps_dot)
+}
+
+/// Per-material strength: `Some` for solids, indexed by material.
+pub type StrengthTable = [Option<StrengthParams>];
+
+/// Stress rates of every strength particle from its velocity gradient.
+pub fn update_stress_rates<const D: usize>(
+    st: &mut StressFields<D>,
+    material: &[u32],
+    fixed: &[bool],
+    table: &StrengthTable,
+) {
+    let (grad, s) = (&st.grad_v, &st.s);
+    st.dsdt
+        .par_iter_mut()
+        .zip(st.eps_dot.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (ds, ed))| match &table[material[i] as usize] {
+            Some(sp) if !fixed[i] => {
+                let (rate, eps_dot) = stress_rate(&grad[i], &s[i], sp.shear_modulus);
+                *ds = rate;
+                *ed = eps_dot;
+            }
+            _ => {
+                *ds = Matrix::<D>::zeros();
+                *ed = 0.0;
+            }
+        });
+}
+
+/// Radial return to the von Mises surface: where √(3 J2) > Y, S ← S Y/√(3 J2). With
+/// `accumulate`, the plastic strain grows by (√(3 J2) − Y)/(3G) (Wilkins 1964).
+pub fn plastic_return<const D: usize>(
+    st: &mut StressFields<D>,
+    material: &[u32],
+    e: &[f64],
+    table: &StrengthTable,
+    accumulate: bool,
+) {
+    let eps_dot = &st.eps_dot;
+    st.s.par_iter_mut()
+        .zip(st.eps_p.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (s, eps_p))| {
+            let Some(sp) = &table[material[i] as usize] else {
+                return;
+            };
+            let y = sp.yield_stress(*eps_p, eps_dot[i], e[i]);
+            let seq = (3.0 * j2(s)).sqrt();
+            if seq > y {
+                let f = if seq > 0.0 { y / seq } else { 0.0 };
+                *s *= f;
+                if accumulate {
+                    *eps_p += (seq - y) / (3.0 * sp.shear_modulus);
+                }
+            }
+        });
+}
+
+/// The longitudinal elastic wave speed √(c² + 4G/(3ρ)) replaces the bulk sound speed of
+/// strength particles, for the time step and the viscosity.
+pub fn add_shear_to_sound_speed(
+    c: &mut [f64],
+    rho: &[f64],
+    material: &[u32],
+    table: &StrengthTable,
+) {
+    c.par_iter_mut().enumerate().for_each(|(i, c)| {
+        if let Some(sp) = &table[material[i] as usize] {
+            *c = (*c * *c + 4.0 * sp.shear_modulus / (3.0 * rho[i])).sqrt();
+        }
+    });
+}
+
+/// Σ (m/ρ) S:S/(4G) [J]: the deviatoric elastic energy (a part of the internal energy).
+pub fn elastic_energy<const D: usize>(
+    st: &StressFields<D>,
+    m: &[f64],
+    rho: &[f64],
+    material: &[u32],
+    table: &StrengthTable,
+) -> f64 {
+    (0..m.len())
+        .map(|i| match &table[material[i] as usize] {
+            Some(sp) => m[i] / rho[i] * 2.0 * j2(&st.s[i]) / (4.0 * sp.shear_modulus),
+            None => 0.0,
+        })
+        .sum()
+}
