@@ -1,16 +1,20 @@
-//! A run: deck → scene → simulation → outputs (`summary.json`, `snapshots.h5`).
+//! A run: deck → scene → simulation → outputs (`summary.json`, `snapshots.h5` with its
+//! `snapshots.xdmf` index, `series.csv`, PNG frames in `frames/`).
 //!
-//! The driver steps the simulation from one output time to the next and writes each snapshot
-//! through [`crate::io`]. When the simulation stops on a non-physical state, what was computed
+//! The driver steps the simulation from one output time to the next and writes each output
+//! through [`crate::io::outputs`]; the deck's `frames` are drawn from the snapshots at the end. When the simulation stops on a non-physical state, what was computed
 //! is still written (a last snapshot and a `summary.json` carrying the error) before the error is
 //! returned.
 
 use crate::deck::{self, DeckError, Scene};
 use crate::io::atomic::write_atomic;
-use crate::io::snapshot::{FieldData, Frame, SnapshotWriter};
-use crate::io::IoError;
+use crate::io::outputs::RunOutputs;
+use crate::io::progress::Progress;
+use crate::io::series::SeriesRow;
+use crate::io::snapshot::{FieldData, Frame};
+use crate::io::{plot, IoError};
 use crate::sim::{Energy, SimError, Simulation, StageTimers};
-use crate::sph::timestep::Criterion;
+use crate::sph::timestep::{Criterion, DtVote};
 use crate::sph::Particles;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -38,6 +42,8 @@ pub struct RunOptions {
     pub out_dir: Option<PathBuf>,
     /// Write `summary.json` and `snapshots.h5` (validation runs may skip them).
     pub write_outputs: bool,
+    /// Show progress on stderr (`breakup run` unless `--quiet`; off for tests and validation).
+    pub progress: bool,
 }
 
 /// The figures of a finished run, written as `summary.json`.
@@ -190,12 +196,11 @@ pub fn run_scene<const D: usize>(
             .file
             .file_name()
             .map(|f| f.to_string_lossy().into_owned());
-        let mut w = SnapshotWriter::new(
-            out_dir.join("snapshots.h5"),
-            D,
-            &deck_name.unwrap_or_default(),
-        );
-        w.push(frame(&sim.particles, sim.time, sim.step, fields))?;
+        let mut w = RunOutputs::new(&out_dir, D, &deck_name.unwrap_or_default());
+        w.push(
+            frame(&sim.particles, sim.time, sim.step, fields),
+            series_row(&sim, None),
+        )?;
         Some(w)
     } else {
         None
@@ -206,6 +211,9 @@ pub fn run_scene<const D: usize>(
     let start = Instant::now();
     let mut error = None;
     let mut dt_min: Option<DtLimiter> = None;
+    let mut limiter: Option<DtVote> = None;
+    let end_time = scene.deck.simulation.end_time;
+    let mut progress = Progress::new(opts.progress, end_time, sim.particles.len());
     'outer: for &t_out in &scene.output_times {
         while sim.time < t_out {
             if sim.step >= max_steps {
@@ -218,6 +226,11 @@ pub fn run_scene<const D: usize>(
                     break 'outer;
                 }
                 Ok(v) => {
+                    // A step shortened to land on an output says little: keep the last other.
+                    if v.criterion != Criterion::Output {
+                        limiter = Some(v);
+                    }
+                    progress.update(sim.time, sim.step);
                     let particle_vote = matches!(
                         v.criterion,
                         Criterion::Cfl | Criterion::Viscosity | Criterion::Acceleration
@@ -239,12 +252,15 @@ pub fn run_scene<const D: usize>(
             }
         }
         if let Some(w) = writer.as_mut() {
-            w.push(frame(&sim.particles, sim.time, sim.step, fields))?;
+            let row = series_row(&sim, limiter);
+            w.push(frame(&sim.particles, sim.time, sim.step, fields), row)?;
         }
     }
+    progress.finish();
     let wall = start.elapsed().as_secs_f64();
     if let (Some(w), Some(_)) = (writer.as_mut(), &error) {
-        w.push(frame(&sim.particles, sim.time, sim.step, fields))?;
+        let row = series_row(&sim, limiter);
+        w.push(frame(&sim.particles, sim.time, sim.step, fields), row)?;
     }
     let e1 = sim.energy();
     let p1 = sim.particles.momentum();
@@ -287,9 +303,37 @@ pub fn run_scene<const D: usize>(
             reason: e.to_string(),
         })?;
         write_atomic(&path, &json)?;
+        if let (Some(times), None) = (&scene.deck.output.frames, &error) {
+            let field = scene
+                .deck
+                .output
+                .frame_field
+                .as_deref()
+                .unwrap_or("material");
+            let colour = plot::ColourBy::parse(field);
+            plot::plot_run(&out_dir, &colour, Some(times), &scene.material_names)?;
+        }
     }
     match error {
         Some(e) => Err(e.into()),
         None => Ok((summary, sim)),
+    }
+}
+
+/// The `series.csv` row of the current state; `limiter` is the last step not shortened to land
+/// on an output (its size and criterion are the row's `dt_s` and `dt_limiter`).
+fn series_row<const D: usize>(sim: &Simulation<D>, limiter: Option<DtVote>) -> SeriesRow {
+    let e = sim.energy();
+    SeriesRow {
+        time_s: sim.time,
+        dt_s: limiter.map_or(0.0, |v| v.dt),
+        dt_limiter: limiter.map_or("none", |v| v.criterion.name()).to_string(),
+        kinetic_j: e.kinetic,
+        internal_j: e.internal,
+        elastic_j: 0.0,
+        total_j: e.total,
+        momentum: to_vec(sim.particles.momentum()),
+        particles: sim.particles.len(),
+        max_pressure_pa: sim.particles.p.iter().copied().fold(f64::NAN, f64::max),
     }
 }

@@ -23,7 +23,8 @@
 //! - [`sim`]: `Simulation<D>`, the step as named stages; only what the deck needs runs (no
 //!   summation pass with continuity density, no viscosity terms with α = β = 0, no h update with
 //!   constant h).
-//! - [`driver`]: a run from deck to outputs; [`io`]: atomic writes, HDF5 snapshots (pure Rust).
+//! - [`driver`]: a run from deck to outputs; [`io`]: atomic writes, HDF5 snapshots (pure Rust),
+//!   their XDMF index for ParaView, `series.csv`, PNG frames (`breakup plot`), progress.
 //! - [`validate`]: exact solutions (Riemann, Noh, Sedov, Hugoniot) and the cases of
 //!   `breakup validate`; [`cli`]: the command line.
 //!

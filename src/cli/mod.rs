@@ -5,6 +5,7 @@
 
 mod bench;
 mod materials;
+mod plot;
 mod run;
 mod validate;
 
@@ -29,6 +30,8 @@ enum Command {
     Bench(bench::Args),
     /// List the built-in materials with their parameters and sources.
     Materials,
+    /// Draw PNG frames of a finished run (from its snapshots.h5) into DIR/frames/.
+    Plot(plot::Args),
 }
 
 /// Builds a rayon pool of `threads` (default: all cores) and runs `f` in it.
@@ -81,5 +84,6 @@ where
         Command::Validate(a) => validate::main(a),
         Command::Bench(a) => bench::main(a),
         Command::Materials => materials::main(),
+        Command::Plot(a) => plot::main(a),
     }
 }

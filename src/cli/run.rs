@@ -1,4 +1,4 @@
-//! `breakup run DECK [--out DIR] [--threads N]`.
+//! `breakup run DECK [--out DIR] [--threads N] [--quiet]`.
 use crate::driver::{run_deck, RunOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -14,12 +14,16 @@ pub struct Args {
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// No progress bar or progress lines on stderr (the final line is still printed).
+    #[arg(long, short)]
+    quiet: bool,
 }
 
 pub fn main(a: Args) -> ExitCode {
     let opts = RunOptions {
         out_dir: a.out.clone(),
         write_outputs: true,
+        progress: !a.quiet,
     };
     match super::with_threads(a.threads, || run_deck(&a.deck, &opts)) {
         Err(e) => {

@@ -264,6 +264,23 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
             }
         }
     }
+    // PNG frames are drawn from snapshots, so every frame time is a snapshot time.
+    for (k, &t) in out.frames.iter().flatten().enumerate() {
+        if !(t >= 0.0 && t <= sim.end_time) {
+            let key = format!("output.frames[{k}]");
+            return Err(err(file, key, "a time in [0, end_time]", t));
+        }
+        if t > 0.0 {
+            output_times.push(t);
+        }
+    }
+    if let Some(f) = &out.frame_field {
+        let scalar = |n: &&str| *n == f && !matches!(*n, "id" | "position" | "velocity");
+        if !(f == "speed" || f == "velocity" || FIELDS.iter().any(scalar)) {
+            let expected = "material, speed or a scalar dataset (density, pressure, …)";
+            return Err(err(file, "output.frame_field", expected, format!("{f:?}")));
+        }
+    }
     output_times.push(sim.end_time);
     output_times.sort_by(f64::total_cmp);
     output_times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * sim.end_time);

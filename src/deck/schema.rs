@@ -309,6 +309,12 @@ pub struct OutputSection {
     /// Datasets to write (default all).
     #[serde(default)]
     pub fields: Option<Vec<String>>,
+    /// Times of PNG frames in `frames/` (each also a snapshot time); default none.
+    #[serde(default, deserialize_with = "opt_time_vec")]
+    pub frames: Option<Vec<f64>>,
+    /// What the frames are coloured by: `material` (default), `speed` or a scalar dataset.
+    #[serde(default)]
+    pub frame_field: Option<String>,
 }
 
 fn opt_time_vec<'d, D: serde::Deserializer<'d>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {

@@ -1,13 +1,20 @@
-//! Files: atomic writes and HDF5 snapshots.
+//! Files: atomic writes, HDF5 snapshots and what people look at.
 //!
 //! Every file a run produces goes through [`atomic`], so a reader (or a crash) never sees a
-//! half-written file; [`snapshot`] lays particle fields out in the run's `snapshots.h5`.
+//! half-written file; [`snapshot`] lays particle fields out in the run's `snapshots.h5`,
+//! [`xdmf`] indexes it for ParaView, [`series`] keeps `series.csv`, [`outputs`] keeps the three
+//! in step, [`plot`] draws PNG frames and [`progress`] reports a running run on stderr.
 //! Failures are reported as [`IoError`], whose messages always name the file concerned.
 
 use std::path::PathBuf;
 
 pub mod atomic;
+pub mod outputs;
+pub mod plot;
+pub mod progress;
+pub mod series;
 pub mod snapshot;
+pub mod xdmf;
 
 /// An input/output failure, naming the file it concerns.
 #[derive(Debug, thiserror::Error)]

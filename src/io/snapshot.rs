@@ -310,8 +310,8 @@ fn read_frame(path: &Path, group: &hdf5_pure::Group, where_: &str) -> Result<Fra
     Ok(Frame { time, step, fields })
 }
 
-/// The name of the group of output number `index`.
-fn group_name(index: usize) -> String {
+/// The name of the group of output number `index` under `/output` (the XDMF index refers to it).
+pub fn group_name(index: usize) -> String {
     format!("{index:06}")
 }
 

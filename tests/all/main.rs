@@ -4,3 +4,4 @@ mod hdf5_readback;
 mod neighbors;
 mod runs;
 mod validation;
+mod xdmf;

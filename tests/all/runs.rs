@@ -10,6 +10,7 @@ fn sod_deck_runs_and_writes_its_outputs() {
     let opts = RunOptions {
         out_dir: Some(out.clone()),
         write_outputs: true,
+        progress: false,
     };
     let s = run_deck(Path::new("validation/sod/deck.toml"), &opts).unwrap();
     assert!(
