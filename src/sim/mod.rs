@@ -141,6 +141,8 @@ pub struct Simulation<const D: usize> {
     eta: Vec<f64>,
     /// Strength constants per material (`None` for fluids); empty when no material has strength.
     strength: Vec<Option<StrengthParams>>,
+    /// Work done on fixed particles so far, J (trapezoidal in time).
+    pub boundary_work: f64,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -190,6 +192,7 @@ impl<const D: usize> Simulation<D> {
             neighbors: NeighborList::default(),
             eta: Vec::new(),
             strength,
+            boundary_work: 0.0,
         };
         if sim.adaptive_h() {
             let p = &sim.particles;
@@ -269,6 +272,15 @@ impl<const D: usize> Simulation<D> {
         self.timers.eos += (t3 - t2).as_secs_f64();
         self.timers.forces += (t4 - t3).as_secs_f64();
         self.timers.integration += t4.elapsed().as_secs_f64();
+    }
+
+    /// Σ over fixed particles of m de/dt, W: the power the moving matter delivers to them.
+    fn boundary_power(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len())
+            .filter(|&i| p.fixed[i])
+            .map(|i| p.m[i] * p.dedt[i])
+            .sum()
     }
 
     /// Radial return of the deviatoric stress (no-op without strength).
@@ -356,7 +368,9 @@ impl<const D: usize> Simulation<D> {
         );
         self.plastic_return(false);
         self.timers.integration += t0.elapsed().as_secs_f64();
+        let power_before = self.boundary_power();
         self.evaluate();
+        self.boundary_work += 0.5 * (power_before + self.boundary_power()) * dt;
         let t1 = Instant::now();
         integrator::kick(
             &mut self.particles,
@@ -444,7 +458,8 @@ impl<const D: usize> Simulation<D> {
             kinetic,
             internal,
             elastic,
-            total: kinetic + internal,
+            boundary_work: self.boundary_work,
+            total: kinetic + internal + self.boundary_work,
         }
     }
 }
@@ -459,6 +474,8 @@ pub struct Energy {
     /// Σ (m/ρ) S:S/(4G), the deviatoric elastic energy: a part of `internal` (the energy
     /// equation carries the deviatoric work), reported for information.
     pub elastic: f64,
-    /// kinetic + internal.
+    /// Work done on fixed particles (walls, clamps, ghost layers), J.
+    pub boundary_work: f64,
+    /// kinetic + internal + boundary work.
     pub total: f64,
 }

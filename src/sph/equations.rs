@@ -89,8 +89,8 @@ pub fn forces<const D: usize, K: KernelShape>(
     let visc = opt.viscosity;
     let visc_on = !visc.is_off();
     let sums: Vec<Sums<D>> = {
-        let (x, v, m, rho, pr, c, h, fixed) =
-            (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h, &p.fixed);
+        let (x, v, m, rho, pr, c, h) =
+            (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
         (0..n)
             .into_par_iter()
             .map(|i| {
@@ -101,9 +101,6 @@ pub fn forces<const D: usize, K: KernelShape>(
                     mu_max: 0.0,
                     vrel_max: 0.0,
                 };
-                if fixed[i] {
-                    return s;
-                }
                 let (xi, vi, hi, ci, rhoi) = (x[i], v[i], h[i], c[i], rho[i]);
                 let pi_rho2 = pr[i] / (rhoi * rhoi);
                 let mut vdw_sum = 0.0;
@@ -143,9 +140,12 @@ pub fn forces<const D: usize, K: KernelShape>(
     };
     let dim = D as f64;
     for (i, s) in sums.into_iter().enumerate() {
-        p.dvdt[i] = s.a;
+        // Fixed particles keep their state, but their de/dt is the work the rest of the matter
+        // does on them (the boundary-work term of the energy budget).
+        let moving = if p.fixed[i] { 0.0 } else { 1.0 };
+        p.dvdt[i] = s.a * moving;
         p.dedt[i] = s.de;
-        p.drhodt[i] = s.drho;
+        p.drhodt[i] = s.drho * moving;
         p.mu_max[i] = s.mu_max;
         p.vrel_max[i] = s.vrel_max;
         p.dhdt[i] = if opt.variable_h && opt.integrate_h && !p.fixed[i] {

@@ -190,7 +190,7 @@ mod tests {
             specific_heat: Some(385.0),
         };
         let e = 385.0 * 200.0; // 200 K above room
-        let t = 200.0 / (1356.0 - 293.0);
+        let t: f64 = 200.0 / (1356.0 - 293.0);
         let y = p.yield_stress(0.1, 1e3, e);
         let expect =
             (90e6 + 292e6 * 0.1f64.powf(0.31)) * (1.0 + 0.025 * 1e3f64.ln()) * (1.0 - t.powf(1.09));

@@ -3,6 +3,7 @@
 mod elastic_plastic_piston;
 mod flyer_plate;
 mod noh;
+mod oscillating_plate;
 mod sedov;
 mod sod;
 
@@ -36,6 +37,11 @@ pub fn all() -> Vec<Case> {
             name: "elastic_plastic_piston",
             about: "1D elastic-plastic piston against LANL ExactPack (precursor, plastic wave, plastic stress)",
             run: elastic_plastic_piston::run,
+        },
+        Case {
+            name: "oscillating_plate",
+            about: "2D elastic cantilever plate (Gray et al. 2001): period against thin-plate theory",
+            run: oscillating_plate::run,
         },
     ]
 }
