@@ -102,12 +102,15 @@ pub struct DtLimiter {
     pub time_s: f64,
 }
 
-/// One snapshot of the particles, in id order.
+/// One snapshot of the particles, in id order. `rho0[k]` is the reference density of material
+/// `k`, for the `fragment` dataset (friends-of-friends ids, [`crate::coupling::fragments`]),
+/// which every snapshot holds whatever `fields` lists.
 pub fn frame<const D: usize>(
     p: &Particles<D>,
     time: f64,
     step: u64,
     fields: Option<&[String]>,
+    rho0: &[f64],
 ) -> Frame {
     let mut order: Vec<usize> = (0..p.len()).collect();
     order.sort_by_key(|&i| p.id[i]);
@@ -147,6 +150,18 @@ pub fn frame<const D: usize>(
             out.push((name.to_string(), make()));
         }
     }
+    let pick = |v: &[f64]| order.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+    let x: Vec<_> = order.iter().map(|&i| p.x[i]).collect();
+    let mat_rho0: Vec<f64> = order
+        .iter()
+        .map(|&i| rho0.get(p.material[i] as usize).copied().unwrap_or(0.0))
+        .collect();
+    let opt = crate::coupling::FragmentOptions::default();
+    let found =
+        crate::coupling::find_fragments(&x, &pick(&p.m), &pick(&p.rho), &mat_rho0, None, &opt);
+    if let Ok(f) = found {
+        out.push(("fragment".into(), FieldData::U32(f.label)));
+    }
     Frame {
         time,
         step,
@@ -181,6 +196,7 @@ pub fn run_scene<const D: usize>(
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
     let fields = scene.deck.output.fields.as_deref();
+    let rho0: Vec<f64> = scene.materials.iter().map(|m| m.rho0).collect();
     let mut writer = if opts.write_outputs {
         std::fs::create_dir_all(&out_dir).map_err(|source| IoError::Write {
             path: out_dir.clone(),
@@ -195,7 +211,7 @@ pub fn run_scene<const D: usize>(
             D,
             &deck_name.unwrap_or_default(),
         );
-        w.push(frame(&sim.particles, sim.time, sim.step, fields))?;
+        w.push(frame(&sim.particles, sim.time, sim.step, fields, &rho0))?;
         Some(w)
     } else {
         None
@@ -239,12 +255,12 @@ pub fn run_scene<const D: usize>(
             }
         }
         if let Some(w) = writer.as_mut() {
-            w.push(frame(&sim.particles, sim.time, sim.step, fields))?;
+            w.push(frame(&sim.particles, sim.time, sim.step, fields, &rho0))?;
         }
     }
     let wall = start.elapsed().as_secs_f64();
     if let (Some(w), Some(_)) = (writer.as_mut(), &error) {
-        w.push(frame(&sim.particles, sim.time, sim.step, fields))?;
+        w.push(frame(&sim.particles, sim.time, sim.step, fields, &rho0))?;
     }
     let e1 = sim.energy();
     let p1 = sim.particles.momentum();

@@ -34,6 +34,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod cli;
+pub mod coupling;
 pub mod deck;
 pub mod driver;
 pub mod io;
