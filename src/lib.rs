@@ -33,6 +33,7 @@
 // time-step floor): the negated comparison is deliberate.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod analysis;
 pub mod cli;
 pub mod coupling;
 pub mod deck;

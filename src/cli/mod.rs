@@ -6,6 +6,7 @@
 mod bench;
 mod materials;
 mod run;
+mod sbm;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -23,6 +24,8 @@ struct Cli {
 enum Command {
     /// Run a deck: writes summary.json and snapshots.h5 into runs/<deck name>/ (or --out).
     Run(run::Args),
+    /// NASA Standard Breakup Model of a collision, without a simulation.
+    Sbm(sbm::Args),
     /// Run the verification cases and compare them with exact solutions.
     Validate(validate::Args),
     /// Benchmark a fixed 2D impact and print particle-steps per second and stage timings.
@@ -78,6 +81,7 @@ where
     };
     match cli.command {
         Command::Run(a) => run::main(a),
+        Command::Sbm(a) => sbm::main(a),
         Command::Validate(a) => validate::main(a),
         Command::Bench(a) => bench::main(a),
         Command::Materials => materials::main(),
