@@ -1,13 +1,14 @@
 //! # breakup
 //!
 //! Satellite breakup under hypervelocity impact. This crate is the SPH half of the design in
-//! `../shared/DESIGN.md`, as built so far (the rigid world, coupling, strength, reports and
+//! `../shared/DESIGN.md`, as built so far (the rigid world, freeze/wake coupling, strength and
 //! sweeps are later issues and do not exist yet):
 //!
 //! ```text
 //! decks/*.toml ──> deck::load ──> deck::Scene ──> sim::Simulation<D> ──step──> driver ──> io (snapshots.h5, summary.json)
 //!                   (units, schema,   (materials,     (sph: particles, kernel,
 //!                    DeckError)        lattices)        neighbours, equations, dt, KDK)
+//! snapshots.h5 ──> analysis::report (coupling::fragments → catalogue → distributions + sbm) ──> report.json, debris.csv, plots/
 //! ```
 //!
 //! - [`units`]: "7 km/s", "0.5 cm", "20 us" → SI `f64`, dimension-checked.
@@ -23,7 +24,12 @@
 //! - [`sim`]: `Simulation<D>`, the step as named stages; only what the deck needs runs (no
 //!   summation pass with continuity density, no viscosity terms with α = β = 0, no h update with
 //!   constant h).
-//! - [`driver`]: a run from deck to outputs; [`io`]: atomic writes, HDF5 snapshots (pure Rust).
+//! - [`driver`]: a run from deck to outputs; [`io`]: atomic writes, HDF5 snapshots (pure Rust),
+//!   each holding the `fragment` id of every particle.
+//! - [`coupling`]: fragments by friends-of-friends on the cell list (for the reports now, for
+//!   the freeze rule later).
+//! - [`analysis`]: the debris report of a run (fragment catalogue, N(>Lc), N(>m), Δv, A/m and
+//!   angle distributions, PNG plots) and the NASA Standard Breakup Model on its own.
 //! - [`validate`]: exact solutions (Riemann, Noh, Sedov, Hugoniot) and the cases of
 //!   `breakup validate`; [`cli`]: the command line.
 //!

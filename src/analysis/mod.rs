@@ -7,6 +7,10 @@
 //! distribution; report: `report.json`, `debris.csv` and `plots/` of a run (`breakup report`).
 //! ```
 
+pub mod catalogue;
+pub mod distributions;
+pub mod plots;
+pub mod report;
 pub mod sbm;
 
 use std::path::PathBuf;

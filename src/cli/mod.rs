@@ -5,6 +5,7 @@
 
 mod bench;
 mod materials;
+mod report;
 mod run;
 mod sbm;
 mod validate;
@@ -24,6 +25,8 @@ struct Cli {
 enum Command {
     /// Run a deck: writes summary.json and snapshots.h5 into runs/<deck name>/ (or --out).
     Run(run::Args),
+    /// Debris report of a run's outputs: report.json, debris.csv and plots/ in DIR.
+    Report(report::Args),
     /// NASA Standard Breakup Model of a collision, without a simulation.
     Sbm(sbm::Args),
     /// Run the verification cases and compare them with exact solutions.
@@ -81,6 +84,7 @@ where
     };
     match cli.command {
         Command::Run(a) => run::main(a),
+        Command::Report(a) => report::main(a),
         Command::Sbm(a) => sbm::main(a),
         Command::Validate(a) => validate::main(a),
         Command::Bench(a) => bench::main(a),

@@ -1,4 +1,4 @@
-//! `breakup run DECK [--out DIR] [--threads N]`.
+//! `breakup run DECK [--out DIR] [--threads N] [--no-report]`.
 use crate::driver::{run_deck, RunOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -14,6 +14,24 @@ pub struct Args {
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// Do not build the debris report (report.json, debris.csv, plots/) at the end.
+    #[arg(long)]
+    no_report: bool,
+}
+
+/// The debris report of the finished run in `dir`.
+fn report(dir: &std::path::Path) -> ExitCode {
+    let opts = crate::analysis::report::ReportOptions::default();
+    match crate::analysis::report::write_report(dir, &opts) {
+        Ok(r) => {
+            super::report::print_totals(dir, &r);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            super::print_error(&e);
+            ExitCode::FAILURE
+        }
+    }
 }
 
 pub fn main(a: Args) -> ExitCode {
@@ -42,7 +60,10 @@ pub fn main(a: Args) -> ExitCode {
                 s.energy_rel_error,
                 s.momentum_abs_error
             );
-            ExitCode::SUCCESS
+            match (a.no_report, s.out_dir.as_deref()) {
+                (false, Some(dir)) => report(std::path::Path::new(dir)),
+                _ => ExitCode::SUCCESS,
+            }
         }
     }
 }

@@ -309,6 +309,10 @@ pub struct OutputSection {
     /// Datasets to write (default all).
     #[serde(default)]
     pub fields: Option<Vec<String>>,
+    /// Out-of-plane thickness of a 1D or 2D run for the debris report (masses per unit length
+    /// × extrusion = kg), m; default the projectile's largest extent. Unused in 3D.
+    #[serde(default, deserialize_with = "de::opt_length")]
+    pub extrusion: Option<f64>,
 }
 
 fn opt_time_vec<'d, D: serde::Deserializer<'d>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {
