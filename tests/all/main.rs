@@ -1,4 +1,5 @@
 mod conservation;
+mod debris;
 mod decks;
 mod hdf5_readback;
 mod neighbors;
