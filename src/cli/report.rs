@@ -49,14 +49,18 @@ pub fn main(a: Args) -> ExitCode {
             ExitCode::FAILURE
         }
         Ok(r) => {
-            print_totals(&a.dir, &r);
+            print_totals(&a.dir, &r, opts.plots);
             ExitCode::SUCCESS
         }
     }
 }
 
 /// One paragraph of figures, shared with `breakup run`.
-pub(crate) fn print_totals(dir: &std::path::Path, r: &crate::analysis::report::Report) {
+pub(crate) fn print_totals(
+    dir: &std::path::Path,
+    r: &crate::analysis::report::Report,
+    plots: bool,
+) {
     let t = &r.totals;
     println!(
         "{}: report at t = {:.4e} s: {} fragments ({} resolved, ≥ {} particles), largest {:.4e} kg ({:.1} % of {:.4e} kg), ejecta mean |Δv| {:.0} m/s; SBM N(>1 mm) = {:.1}; wrote report.json, debris.csv{}",
@@ -70,6 +74,6 @@ pub(crate) fn print_totals(dir: &std::path::Path, r: &crate::analysis::report::R
         t.fragment_mass_kg,
         t.ejecta_mean_dv_m_s,
         r.event.sbm.n_gt_1mm,
-        if r.distributions.n_gt_lc.data.is_empty() { "" } else { ", plots/" }
+        if plots { ", plots/" } else { "" }
     );
 }

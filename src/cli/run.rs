@@ -24,7 +24,7 @@ fn report(dir: &std::path::Path) -> ExitCode {
     let opts = crate::analysis::report::ReportOptions::default();
     match crate::analysis::report::write_report(dir, &opts) {
         Ok(r) => {
-            super::report::print_totals(dir, &r);
+            super::report::print_totals(dir, &r, opts.plots);
             ExitCode::SUCCESS
         }
         Err(e) => {
