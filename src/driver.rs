@@ -108,12 +108,15 @@ pub struct DtLimiter {
     pub time_s: f64,
 }
 
-/// One snapshot of the particles, in id order.
+/// One snapshot of the particles, in id order. `rho0[k]` is the reference density of material
+/// `k`, for the `fragment` dataset (friends-of-friends ids, [`crate::coupling::fragments`]),
+/// which every snapshot holds whatever `fields` lists.
 pub fn frame<const D: usize>(
     p: &Particles<D>,
     time: f64,
     step: u64,
     fields: Option<&[String]>,
+    rho0: &[f64],
 ) -> Frame {
     let mut order: Vec<usize> = (0..p.len()).collect();
     order.sort_by_key(|&i| p.id[i]);
@@ -185,6 +188,18 @@ pub fn frame<const D: usize>(
             out.push(("plastic_strain".into(), scalar(&st.eps_p)));
         }
     }
+    let pick = |v: &[f64]| order.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+    let x: Vec<_> = order.iter().map(|&i| p.x[i]).collect();
+    let mat_rho0: Vec<f64> = order
+        .iter()
+        .map(|&i| rho0.get(p.material[i] as usize).copied().unwrap_or(0.0))
+        .collect();
+    let opt = crate::coupling::FragmentOptions::default();
+    let found =
+        crate::coupling::find_fragments(&x, &pick(&p.m), &pick(&p.rho), &mat_rho0, None, &opt);
+    if let Ok(f) = found {
+        out.push(("fragment".into(), FieldData::U32(f.label)));
+    }
     Frame {
         time,
         step,
@@ -219,6 +234,7 @@ pub fn run_scene<const D: usize>(
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
     let fields = scene.deck.output.fields.as_deref();
+    let rho0: Vec<f64> = scene.materials.iter().map(|m| m.rho0).collect();
     let mut writer = if opts.write_outputs {
         std::fs::create_dir_all(&out_dir).map_err(|source| IoError::Write {
             path: out_dir.clone(),
@@ -230,7 +246,7 @@ pub fn run_scene<const D: usize>(
             .map(|f| f.to_string_lossy().into_owned());
         let mut w = RunOutputs::new(&out_dir, D, &deck_name.unwrap_or_default());
         w.push(
-            frame(&sim.particles, sim.time, sim.step, fields),
+            frame(&sim.particles, sim.time, sim.step, fields, &rho0),
             series_row(&sim, None),
         )?;
         Some(w)
@@ -285,14 +301,20 @@ pub fn run_scene<const D: usize>(
         }
         if let Some(w) = writer.as_mut() {
             let row = series_row(&sim, limiter);
-            w.push(frame(&sim.particles, sim.time, sim.step, fields), row)?;
+            w.push(
+                frame(&sim.particles, sim.time, sim.step, fields, &rho0),
+                row,
+            )?;
         }
     }
     progress.finish();
     let wall = start.elapsed().as_secs_f64();
     if let (Some(w), Some(_)) = (writer.as_mut(), &error) {
         let row = series_row(&sim, limiter);
-        w.push(frame(&sim.particles, sim.time, sim.step, fields), row)?;
+        w.push(
+            frame(&sim.particles, sim.time, sim.step, fields, &rho0),
+            row,
+        )?;
     }
     let e1 = sim.energy();
     let p1 = sim.particles.momentum();

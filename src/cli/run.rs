@@ -1,4 +1,4 @@
-//! `breakup run DECK [--out DIR] [--threads N] [--quiet]`.
+//! `breakup run DECK [--out DIR] [--threads N] [--quiet] [--no-report]`.
 use crate::driver::{run_deck, RunOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -17,6 +17,24 @@ pub struct Args {
     /// No progress bar or progress lines on stderr (the final line is still printed).
     #[arg(long, short)]
     quiet: bool,
+    /// Do not build the debris report (report.json, debris.csv, plots/) at the end.
+    #[arg(long)]
+    no_report: bool,
+}
+
+/// The debris report of the finished run in `dir`.
+fn report(dir: &std::path::Path) -> ExitCode {
+    let opts = crate::analysis::report::ReportOptions::default();
+    match crate::analysis::report::write_report(dir, &opts) {
+        Ok(r) => {
+            super::report::print_totals(dir, &r, opts.plots);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            super::print_error(&e);
+            ExitCode::FAILURE
+        }
+    }
 }
 
 pub fn main(a: Args) -> ExitCode {
@@ -46,7 +64,10 @@ pub fn main(a: Args) -> ExitCode {
                 s.energy_rel_error,
                 s.momentum_abs_error
             );
-            ExitCode::SUCCESS
+            match (a.no_report, s.out_dir.as_deref()) {
+                (false, Some(dir)) => report(std::path::Path::new(dir)),
+                _ => ExitCode::SUCCESS,
+            }
         }
     }
 }

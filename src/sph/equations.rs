@@ -89,8 +89,7 @@ pub fn forces<const D: usize, K: KernelShape>(
     let visc = opt.viscosity;
     let visc_on = !visc.is_off();
     let sums: Vec<Sums<D>> = {
-        let (x, v, m, rho, pr, c, h) =
-            (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
+        let (x, v, m, rho, pr, c, h) = (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
         (0..n)
             .into_par_iter()
             .map(|i| {

@@ -186,8 +186,7 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
         .artificial_stress
         .map(|a| (a, artificial_stress_tensors(p, st, a.epsilon)));
     let sums: Vec<Sums<D>> = {
-        let (x, v, m, rho, pr, c, h) =
-            (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
+        let (x, v, m, rho, pr, c, h) = (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
         let sig: Vec<Matrix<D>> = (0..n)
             .into_par_iter()
             .map(|i| sigma(pr[i], &st.s[i]) / (rho[i] * rho[i]))

@@ -9,8 +9,8 @@
 //! (second extremum over the first) and the total energy error (tolerance 1 %).
 
 use super::RowBuilder;
-use crate::validate::{factors, scene_at, Level, Row, ValidateError};
 use crate::sim::Simulation;
+use crate::validate::{factors, scene_at, Level, Row, ValidateError};
 use std::time::Instant;
 
 const DECK: &str = include_str!("../../../validation/oscillating_plate/deck.toml");
@@ -104,9 +104,24 @@ pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
             sim: &sim,
             wall_s: wall,
         };
-        rows.push(rb.row("period_rel_err", err, PERIOD_TOLERANCE, err <= PERIOD_TOLERANCE));
-        rows.push(rb.row("amplitude_ratio_2nd_over_1st", decay, f64::INFINITY, decay.is_finite()));
-        rows.push(rb.row("energy_rel_err", de, ENERGY_TOLERANCE, de <= ENERGY_TOLERANCE));
+        rows.push(rb.row(
+            "period_rel_err",
+            err,
+            PERIOD_TOLERANCE,
+            err <= PERIOD_TOLERANCE,
+        ));
+        rows.push(rb.row(
+            "amplitude_ratio_2nd_over_1st",
+            decay,
+            f64::INFINITY,
+            decay.is_finite(),
+        ));
+        rows.push(rb.row(
+            "energy_rel_err",
+            de,
+            ENERGY_TOLERANCE,
+            de <= ENERGY_TOLERANCE,
+        ));
     }
     Ok(rows)
 }
@@ -128,8 +143,22 @@ mod tests {
             sim.advance_to(0.01 * (k + 1) as f64).unwrap();
             let p = &sim.particles;
             let (mut ymax, mut vy, mut xmax) = (0.0f64, 0.0, 0.0f64);
-            for i in 0..p.len() { if p.x[i][0] > xmax { xmax = p.x[i][0]; ymax = p.x[i][1]; vy = p.v[i][1]; } }
-            println!("t {:.2} tip x {:.4} y {:.5} vy {:.4} steps {} E {:?}", sim.time, xmax, ymax, vy, sim.step, sim.energy());
+            for i in 0..p.len() {
+                if p.x[i][0] > xmax {
+                    xmax = p.x[i][0];
+                    ymax = p.x[i][1];
+                    vy = p.v[i][1];
+                }
+            }
+            println!(
+                "t {:.2} tip x {:.4} y {:.5} vy {:.4} steps {} E {:?}",
+                sim.time,
+                xmax,
+                ymax,
+                vy,
+                sim.step,
+                sim.energy()
+            );
         }
     }
 }
