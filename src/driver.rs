@@ -8,17 +8,20 @@
 
 use crate::deck::{self, DeckError, Scene};
 use crate::io::atomic::write_atomic;
+use crate::io::checkpoint::{deck_hash, read_checkpoint, write_checkpoint};
 use crate::io::outputs::RunOutputs;
 use crate::io::progress::Progress;
 use crate::io::series::SeriesRow;
+use crate::io::snapshot::read_snapshots;
 use crate::io::snapshot::{FieldData, Frame};
 use crate::io::{plot, IoError};
 use crate::sim::{Energy, SimError, Simulation, StageTimers};
 use crate::sph::timestep::{Criterion, DtVote};
 use crate::sph::Particles;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 /// Why a run failed.
@@ -33,6 +36,24 @@ pub enum RunError {
     /// An output could not be written.
     #[error(transparent)]
     Io(#[from] IoError),
+    /// A checkpoint cannot be used for this deck.
+    #[error("cannot restart from {path}: {reason}")]
+    Restart {
+        /// The checkpoint.
+        path: PathBuf,
+        /// Why.
+        reason: String,
+    },
+    /// SIGINT or SIGTERM: a final checkpoint and an `interrupted` summary were written.
+    #[error("interrupted at t = {time:.6e} s (step {step}); restart with --restart {checkpoint}")]
+    Interrupted {
+        /// Simulated time reached, s.
+        time: f64,
+        /// Step reached.
+        step: u64,
+        /// The checkpoint written.
+        checkpoint: String,
+    },
 }
 
 /// How to run.
@@ -44,6 +65,13 @@ pub struct RunOptions {
     pub write_outputs: bool,
     /// Show progress on stderr (`breakup run` unless `--quiet`; off for tests and validation).
     pub progress: bool,
+    /// Continue from this `checkpoint.h5` instead of starting at t = 0.
+    pub restart: Option<PathBuf>,
+    /// Set (by a signal handler) to stop: the run writes a checkpoint and returns `Interrupted`.
+    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// Stop after this many steps in all (overrides `simulation.max_steps`); a checkpoint is
+    /// written there, so a later `restart` continues.
+    pub max_steps: Option<u64>,
 }
 
 /// The figures of a finished run, written as `summary.json`.
@@ -89,12 +117,16 @@ pub struct RunSummary {
     pub snapshots: usize,
     /// The error that stopped the run, if any.
     pub error: Option<String>,
+    /// True when SIGINT/SIGTERM stopped the run (a checkpoint was written).
+    pub interrupted: bool,
+    /// The checkpoint this run continued from, if any.
+    pub restarted_from: Option<String>,
     /// Output directory, if outputs were written.
     pub out_dir: Option<String>,
 }
 
 /// A time step and the particle, material and criterion that set it.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct DtLimiter {
     /// The step, s.
     pub dt_s: f64,
@@ -222,49 +254,177 @@ fn to_vec<const D: usize>(v: crate::sph::Vector<D>) -> Vec<f64> {
     v.iter().copied().collect()
 }
 
+/// What the driver itself carries through a checkpoint.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct DriverState {
+    /// Entries of the scene's output times already written.
+    outputs_done: usize,
+    /// The `series.csv` rows written so far, one per snapshot (t = 0 first).
+    series: Vec<SeriesRow>,
+    /// Energy and momentum at t = 0.
+    e0: Energy,
+    p0: Vec<f64>,
+    /// The smallest particle-limited step so far.
+    dt_min: Option<DtLimiter>,
+    /// The last step not shortened for an output: (dt, criterion).
+    limiter: Option<(f64, String)>,
+    /// Wall time of the step loop before this process, s.
+    wall_before: f64,
+}
+
+/// Default wall-clock interval between checkpoints, s.
+pub const CHECKPOINT_WALL_S: f64 = 300.0;
+
+fn restart_error(path: &Path, reason: impl Into<String>) -> RunError {
+    RunError::Restart {
+        path: path.to_path_buf(),
+        reason: reason.into(),
+    }
+}
+
 /// Runs a checked scene in dimension `D`; returns the summary and the final state.
+///
+/// With outputs, a `checkpoint.h5` is written after every snapshot (or every
+/// `output.checkpoint_interval` of simulated time), every `output.checkpoint_wall` of wall
+/// time (default 300 s), at the end, and when `opts.stop` is raised; `opts.restart` continues
+/// from one bit for bit.
 pub fn run_scene<const D: usize>(
     scene: &Scene,
     opts: &RunOptions,
 ) -> Result<(RunSummary, Simulation<D>), RunError> {
-    let particles = scene.particles::<D>()?;
-    let mut sim = Simulation::new(particles, scene.materials.clone(), scene.sph_options())?;
     let out_dir = opts
         .out_dir
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
     let fields = scene.deck.output.fields.as_deref();
     let rho0: Vec<f64> = scene.materials.iter().map(|m| m.rho0).collect();
+    let hash = std::fs::read_to_string(&scene.file).map_or(0, |t| deck_hash(&t));
+    let deck_name = scene
+        .file
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let (mut sim, mut ds) = match &opts.restart {
+        Some(path) => {
+            let ck = read_checkpoint::<D>(path)?;
+            if ck.deck_hash != hash {
+                return Err(restart_error(
+                    path,
+                    format!(
+                        "it was written for another deck than {}",
+                        scene.file.display()
+                    ),
+                ));
+            }
+            let ds: DriverState = serde_json::from_str(&ck.driver_json)
+                .map_err(|e| restart_error(path, format!("its driver state is unreadable: {e}")))?;
+            let sim = Simulation::restore(
+                ck.particles,
+                scene.materials.clone(),
+                scene.sph_options(),
+                ck.state,
+            )?;
+            (sim, ds)
+        }
+        None => {
+            let sim = Simulation::new(
+                scene.particles::<D>()?,
+                scene.materials.clone(),
+                scene.sph_options(),
+            )?;
+            let ds = DriverState {
+                outputs_done: 0,
+                series: vec![series_row(&sim, None)],
+                e0: sim.energy(),
+                p0: to_vec(sim.particles.momentum()),
+                dt_min: None,
+                limiter: None,
+                wall_before: 0.0,
+            };
+            (sim, ds)
+        }
+    };
     let mut writer = if opts.write_outputs {
         std::fs::create_dir_all(&out_dir).map_err(|source| IoError::Write {
             path: out_dir.clone(),
             source,
         })?;
-        let deck_name = scene
-            .file
-            .file_name()
-            .map(|f| f.to_string_lossy().into_owned());
-        let mut w = RunOutputs::new(&out_dir, D, &deck_name.unwrap_or_default());
-        w.push(
-            frame(&sim.particles, sim.time, sim.step, fields, &rho0),
-            series_row(&sim, None),
-        )?;
+        let mut w = RunOutputs::new(&out_dir, D, &deck_name);
+        match &opts.restart {
+            None => w.push(
+                frame(&sim.particles, sim.time, sim.step, fields, &rho0),
+                ds.series[0].clone(),
+            )?,
+            Some(path) => {
+                // Lay the outputs down again up to the checkpoint, dropping what came after.
+                let old = read_snapshots(&out_dir.join("snapshots.h5"))?;
+                if old.frames.len() < ds.series.len() {
+                    return Err(restart_error(
+                        path,
+                        format!(
+                            "{} holds {} snapshots, fewer than the checkpoint's {}",
+                            out_dir.join("snapshots.h5").display(),
+                            old.frames.len(),
+                            ds.series.len()
+                        ),
+                    ));
+                }
+                for (f, row) in old.frames.into_iter().zip(ds.series.iter()) {
+                    w.push(f, row.clone())?;
+                }
+            }
+        }
         Some(w)
     } else {
         None
     };
-    let e0 = sim.energy();
-    let p0 = sim.particles.momentum();
-    let max_steps = scene.deck.simulation.max_steps.unwrap_or(u64::MAX);
+    let e0 = ds.e0;
+    let p0 = crate::sph::Vector::<D>::from_column_slice(&ds.p0);
+    let max_steps = opts
+        .max_steps
+        .or(scene.deck.simulation.max_steps)
+        .unwrap_or(u64::MAX);
+    let ck_path = out_dir.join("checkpoint.h5");
+    let ck_wall = scene
+        .deck
+        .output
+        .checkpoint_wall
+        .unwrap_or(CHECKPOINT_WALL_S);
+    let ck_every = scene.deck.output.checkpoint_interval;
+    let mut next_ck_time = ck_every.map(|dt| sim.time + dt);
+    let save = |sim: &Simulation<D>, ds: &DriverState| -> Result<(), RunError> {
+        let json = serde_json::to_string(ds).map_err(|e| IoError::Invalid {
+            path: ck_path.clone(),
+            reason: e.to_string(),
+        })?;
+        write_checkpoint(
+            &ck_path,
+            &deck_name,
+            hash,
+            &sim.particles,
+            &sim.state(),
+            &json,
+        )?;
+        Ok(())
+    };
     let start = Instant::now();
+    let mut last_ck = Instant::now();
     let mut error = None;
-    let mut dt_min: Option<DtLimiter> = None;
-    let mut limiter: Option<DtVote> = None;
+    let mut interrupted = false;
     let end_time = scene.deck.simulation.end_time;
     let mut progress = Progress::new(opts.progress, end_time, sim.particles.len());
-    'outer: for &t_out in &scene.output_times {
+    let stop = || {
+        opts.stop
+            .as_ref()
+            .is_some_and(|s| s.load(Ordering::Relaxed))
+    };
+    'outer: for &t_out in &scene.output_times[ds.outputs_done.min(scene.output_times.len())..] {
         while sim.time < t_out {
             if sim.step >= max_steps {
+                break 'outer;
+            }
+            if stop() {
+                interrupted = true;
                 break 'outer;
             }
             let t = sim.time;
@@ -276,15 +436,15 @@ pub fn run_scene<const D: usize>(
                 Ok(v) => {
                     // A step shortened to land on an output says little: keep the last other.
                     if v.criterion != Criterion::Output {
-                        limiter = Some(v);
+                        ds.limiter = Some((v.dt, v.criterion.name().to_string()));
                     }
                     progress.update(sim.time, sim.step);
                     let particle_vote = matches!(
                         v.criterion,
                         Criterion::Cfl | Criterion::Viscosity | Criterion::Acceleration
                     );
-                    if particle_vote && dt_min.as_ref().is_none_or(|m| v.dt < m.dt_s) {
-                        dt_min = Some(DtLimiter {
+                    if particle_vote && ds.dt_min.as_ref().is_none_or(|m| v.dt < m.dt_s) {
+                        ds.dt_min = Some(DtLimiter {
                             dt_s: v.dt,
                             criterion: v.criterion.name().into(),
                             particle: v.particle,
@@ -298,27 +458,54 @@ pub fn run_scene<const D: usize>(
                     }
                 }
             }
+            if writer.is_some() && last_ck.elapsed().as_secs_f64() >= ck_wall {
+                ds.wall_before += start.elapsed().as_secs_f64();
+                save(&sim, &ds)?;
+                ds.wall_before -= start.elapsed().as_secs_f64();
+                last_ck = Instant::now();
+            }
         }
+        ds.outputs_done += 1;
         if let Some(w) = writer.as_mut() {
-            let row = series_row(&sim, limiter);
+            let row = series_row_with(&sim, ds.limiter.as_ref());
             w.push(
                 frame(&sim.particles, sim.time, sim.step, fields, &rho0),
-                row,
+                row.clone(),
             )?;
+            ds.series.push(row);
+            let due = match next_ck_time {
+                None => true,
+                Some(t) => sim.time >= t,
+            };
+            if due {
+                if let Some(dt) = ck_every {
+                    next_ck_time = Some(sim.time + dt);
+                }
+                ds.wall_before += start.elapsed().as_secs_f64();
+                save(&sim, &ds)?;
+                ds.wall_before -= start.elapsed().as_secs_f64();
+                last_ck = Instant::now();
+            }
         }
     }
     progress.finish();
     let wall = start.elapsed().as_secs_f64();
     if let (Some(w), Some(_)) = (writer.as_mut(), &error) {
-        let row = series_row(&sim, limiter);
+        let row = series_row_with(&sim, ds.limiter.as_ref());
         w.push(
             frame(&sim.particles, sim.time, sim.step, fields, &rho0),
             row,
         )?;
     }
+    if writer.is_some() && (interrupted || error.is_none()) {
+        ds.wall_before += wall;
+        save(&sim, &ds)?;
+        ds.wall_before -= wall;
+    }
     let e1 = sim.energy();
     let p1 = sim.particles.momentum();
     let n = sim.particles.len();
+    let wall_total = ds.wall_before + wall;
     let summary = RunSummary {
         deck: scene.file.display().to_string(),
         name: scene.name.clone(),
@@ -326,9 +513,9 @@ pub fn run_scene<const D: usize>(
         particles: n,
         steps: sim.step,
         end_time_s: sim.time,
-        wall_s: wall,
-        particle_steps_per_s: if wall > 0.0 {
-            n as f64 * sim.step as f64 / wall
+        wall_s: wall_total,
+        particle_steps_per_s: if wall_total > 0.0 {
+            n as f64 * sim.step as f64 / wall_total
         } else {
             0.0
         },
@@ -339,7 +526,7 @@ pub fn run_scene<const D: usize>(
             .iter()
             .map(|(k, v)| (k.name().to_string(), *v))
             .collect(),
-        dt_min,
+        dt_min: ds.dt_min.clone(),
         energy_initial: e0,
         energy_final: e1,
         momentum_initial: to_vec(p0),
@@ -348,6 +535,8 @@ pub fn run_scene<const D: usize>(
         threads: rayon::current_num_threads(),
         snapshots: writer.as_ref().map_or(0, |w| w.frames()),
         error: error.as_ref().map(|e| e.to_string()),
+        interrupted,
+        restarted_from: opts.restart.as_ref().map(|p| p.display().to_string()),
         out_dir: writer.as_ref().map(|_| out_dir.display().to_string()),
     };
     if writer.is_some() {
@@ -357,7 +546,7 @@ pub fn run_scene<const D: usize>(
             reason: e.to_string(),
         })?;
         write_atomic(&path, &json)?;
-        if let (Some(times), None) = (&scene.deck.output.frames, &error) {
+        if let (Some(times), None, false) = (&scene.deck.output.frames, &error, interrupted) {
             let field = scene
                 .deck
                 .output
@@ -368,14 +557,31 @@ pub fn run_scene<const D: usize>(
             plot::plot_run(&out_dir, &colour, Some(times), &scene.material_names)?;
         }
     }
+    if interrupted {
+        return Err(RunError::Interrupted {
+            time: sim.time,
+            step: sim.step,
+            checkpoint: ck_path.display().to_string(),
+        });
+    }
     match error {
         Some(e) => Err(e.into()),
         None => Ok((summary, sim)),
     }
 }
 
-/// The `series.csv` row of the current state; `limiter` is the last step not shortened to land
-/// on an output (its size and criterion are the row's `dt_s` and `dt_limiter`).
+fn series_row_with<const D: usize>(
+    sim: &Simulation<D>,
+    limiter: Option<&(f64, String)>,
+) -> SeriesRow {
+    let mut row = series_row(sim, None);
+    if let Some((dt, name)) = limiter {
+        row.dt_s = *dt;
+        row.dt_limiter = name.clone();
+    }
+    row
+}
+
 fn series_row<const D: usize>(sim: &Simulation<D>, limiter: Option<DtVote>) -> SeriesRow {
     let e = sim.energy();
     SeriesRow {
@@ -384,7 +590,7 @@ fn series_row<const D: usize>(sim: &Simulation<D>, limiter: Option<DtVote>) -> S
         dt_limiter: limiter.map_or("none", |v| v.criterion.name()).to_string(),
         kinetic_j: e.kinetic,
         internal_j: e.internal,
-        elastic_j: 0.0,
+        elastic_j: e.elastic,
         total_j: e.total,
         momentum: to_vec(sim.particles.momentum()),
         particles: sim.particles.len(),

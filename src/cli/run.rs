@@ -1,4 +1,7 @@
-//! `breakup run DECK [--out DIR] [--threads N] [--quiet] [--no-report]`.
+//! `breakup run DECK [--out DIR] [--threads N] [--quiet] [--no-report] [--restart FILE]`.
+//!
+//! SIGINT and SIGTERM raise a flag that the driver polls every step: it writes a final
+//! checkpoint and a `summary.json` marked `"interrupted": true`, and the command exits 130.
 use crate::driver::{run_deck, RunOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,6 +23,12 @@ pub struct Args {
     /// Do not build the debris report (report.json, debris.csv, plots/) at the end.
     #[arg(long)]
     no_report: bool,
+    /// Stop after this many steps in all (a checkpoint is written there).
+    #[arg(long)]
+    max_steps: Option<u64>,
+    /// Continue from a checkpoint (`DIR/checkpoint.h5`); the outputs stay in DIR unless --out.
+    #[arg(long)]
+    restart: Option<PathBuf>,
 }
 
 /// The debris report of the finished run in `dir`.
@@ -38,10 +47,24 @@ fn report(dir: &std::path::Path) -> ExitCode {
 }
 
 pub fn main(a: Args) -> ExitCode {
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        if let Err(e) = signal_hook::flag::register(sig, std::sync::Arc::clone(&stop)) {
+            eprintln!("warning: cannot catch signal {sig}: {e}");
+        }
+    }
+    let out_dir = a.out.clone().or_else(|| {
+        a.restart
+            .as_ref()
+            .and_then(|r| r.parent().map(|d| d.to_path_buf()))
+    });
     let opts = RunOptions {
-        out_dir: a.out.clone(),
+        out_dir,
         write_outputs: true,
         progress: !a.quiet,
+        restart: a.restart.clone(),
+        stop: Some(stop),
+        max_steps: a.max_steps,
     };
     match super::with_threads(a.threads, || run_deck(&a.deck, &opts)) {
         Err(e) => {
@@ -50,7 +73,10 @@ pub fn main(a: Args) -> ExitCode {
         }
         Ok(Err(e)) => {
             super::print_error(&e);
-            ExitCode::FAILURE
+            match e {
+                crate::driver::RunError::Interrupted { .. } => ExitCode::from(130),
+                _ => ExitCode::FAILURE,
+            }
         }
         Ok(Ok(s)) => {
             println!(

@@ -329,6 +329,12 @@ pub struct OutputSection {
     /// × extrusion = kg), m; default the projectile's largest extent. Unused in 3D.
     #[serde(default, deserialize_with = "de::opt_length")]
     pub extrusion: Option<f64>,
+    /// Simulated time between checkpoints (default: a checkpoint after every snapshot).
+    #[serde(default, deserialize_with = "de::opt_time")]
+    pub checkpoint_interval: Option<f64>,
+    /// Wall-clock time between checkpoints, s (default 300 s).
+    #[serde(default, deserialize_with = "de::opt_time")]
+    pub checkpoint_wall: Option<f64>,
 }
 
 fn opt_time_vec<'d, D: serde::Deserializer<'d>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {

@@ -9,6 +9,7 @@
 use std::path::PathBuf;
 
 pub mod atomic;
+pub mod checkpoint;
 pub mod outputs;
 pub mod plot;
 pub mod progress;

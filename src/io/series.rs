@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use super::{atomic, IoError};
 
 /// The global figures of one output step.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SeriesRow {
     /// Simulated time, s.
     pub time_s: f64,
@@ -21,9 +21,9 @@ pub struct SeriesRow {
     pub kinetic_j: f64,
     /// Σ m e, J.
     pub internal_j: f64,
-    /// Elastic strain energy, J (0 until the strength model exists).
+    /// Deviatoric elastic strain energy, J: a part of `internal_j`, reported apart.
     pub elastic_j: f64,
-    /// kinetic + internal + elastic, J.
+    /// kinetic + internal + work done on fixed particles, J (elastic is inside internal).
     pub total_j: f64,
     /// Σ m v, kg m/s, D components.
     pub momentum: Vec<f64>,

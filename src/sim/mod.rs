@@ -20,6 +20,9 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::time::Instant;
 
+mod state;
+pub use state::SimState;
+
 /// How density is obtained (`sph.density`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -146,8 +149,9 @@ pub struct Simulation<const D: usize> {
 }
 
 impl<const D: usize> Simulation<D> {
-    /// Builds the simulation and evaluates the derivatives at t = 0.
-    pub fn new(
+    /// Assembles the simulation (materials resolved, strength fields allocated) without
+    /// evaluating any derivative.
+    fn build(
         mut particles: Particles<D>,
         materials: Vec<Material>,
         options: SphOptions,
@@ -200,6 +204,16 @@ impl<const D: usize> Simulation<D> {
                 .map(|i| p.h[i] / (p.m[i] / p.rho[i]).powf(1.0 / D as f64))
                 .collect();
         }
+        Ok(sim)
+    }
+
+    /// Builds the simulation and evaluates the derivatives at t = 0.
+    pub fn new(
+        particles: Particles<D>,
+        materials: Vec<Material>,
+        options: SphOptions,
+    ) -> Result<Self, SimError> {
+        let mut sim = Self::build(particles, materials, options)?;
         sim.evaluate();
         sim.check_physical()?;
         Ok(sim)
@@ -465,7 +479,7 @@ impl<const D: usize> Simulation<D> {
 }
 
 /// An energy budget, J (per unit area in 1D, per unit length in 2D).
-#[derive(Clone, Copy, Debug, Default, Serialize)]
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub struct Energy {
     /// Σ ½ m v².
     pub kinetic: f64,

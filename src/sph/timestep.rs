@@ -33,6 +33,20 @@ pub enum Criterion {
 }
 
 impl Criterion {
+    /// Every criterion.
+    pub const ALL: [Criterion; 5] = [
+        Criterion::Cfl,
+        Criterion::Viscosity,
+        Criterion::Acceleration,
+        Criterion::Growth,
+        Criterion::Output,
+    ];
+
+    /// The criterion of a [`Criterion::name`].
+    pub fn from_name(name: &str) -> Option<Criterion> {
+        Criterion::ALL.into_iter().find(|c| c.name() == name)
+    }
+
     /// Lower-case name, as in `summary.json`.
     pub fn name(self) -> &'static str {
         match self {

@@ -339,6 +339,7 @@ fn report_of_a_coarse_impact_2d_run_covers_all_its_mass() {
         out_dir: Some(out.clone()),
         write_outputs: true,
         progress: false,
+        ..Default::default()
     };
     breakup::driver::run_deck(&deck, &opts).unwrap();
     let report = write_report(&out, &ReportOptions::default()).unwrap();

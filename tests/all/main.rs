@@ -3,6 +3,7 @@ mod debris;
 mod decks;
 mod hdf5_readback;
 mod neighbors;
+mod restart;
 mod runs;
 mod validation;
 mod xdmf;

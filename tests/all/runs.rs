@@ -11,6 +11,7 @@ fn sod_deck_runs_and_writes_its_outputs() {
         out_dir: Some(out.clone()),
         write_outputs: true,
         progress: false,
+        ..Default::default()
     };
     let s = run_deck(Path::new("validation/sod/deck.toml"), &opts).unwrap();
     assert!(

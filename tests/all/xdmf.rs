@@ -43,6 +43,7 @@ fn run_small(tag: &str) -> Scratch {
         out_dir: Some(dir.clone()),
         write_outputs: true,
         progress: false,
+        ..Default::default()
     };
     run_scene::<2>(&scene, &opts).unwrap();
     Scratch(dir)

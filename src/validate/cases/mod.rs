@@ -4,8 +4,10 @@ mod elastic_plastic_piston;
 mod flyer_plate;
 mod noh;
 mod oscillating_plate;
+mod rubber_rings;
 mod sedov;
 mod sod;
+mod taylor_bar;
 
 use super::{Case, Row};
 use crate::sim::Simulation;
@@ -42,6 +44,16 @@ pub fn all() -> Vec<Case> {
             name: "oscillating_plate",
             about: "2D elastic cantilever plate (Gray et al. 2001): period against thin-plate theory",
             run: oscillating_plate::run,
+        },
+        Case {
+            name: "rubber_rings",
+            about: "2D colliding elastic rings (Gray et al. 2001): bounce whole with artificial stress",
+            run: rubber_rings::run,
+        },
+        Case {
+            name: "taylor_bar",
+            about: "3D copper Taylor bar at 227 m/s: final length against the bilinear-copper reference",
+            run: taylor_bar::run,
         },
     ]
 }

@@ -1,0 +1,313 @@
+//! `checkpoint.h5`: the whole state of a run, so that `breakup run DECK --restart FILE`
+//! continues bit for bit.
+//!
+//! Layout: the snapshot layout of [`super::snapshot`] with one group `/output/000000` holding
+//! every particle field in slot order (not only the physical ones: derivatives, sound speed,
+//! time-step votes, strength fields), plus datasets `state_f64` = [time, last_dt, first_dt,
+//! boundary_work, vote_dt], `state_u64` = [format_version, deck_hash, step, vote_particle,
+//! vote_material, vote_criterion], `dt_counts` (one per criterion, in `Criterion::ALL` order),
+//! `eta`, and `driver_json` (the driver's own state as UTF-8 bytes, one per u32). f64 values
+//! are stored as they are, so a round trip is exact.
+
+use super::snapshot::{encode_file, read_snapshots, FieldData, Frame};
+use super::{atomic::write_atomic, IoError};
+use crate::sim::SimState;
+use crate::sph::particles::{Particles, Vector};
+use crate::sph::stress::{Matrix, StressFields};
+use crate::sph::timestep::{Criterion, DtVote};
+use std::path::Path;
+
+/// The checkpoint format this build writes and reads.
+pub const FORMAT_VERSION: u64 = 1;
+
+/// FNV-1a 64-bit hash of the deck text: a restart refuses a checkpoint of another deck.
+pub fn deck_hash(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// A checkpoint read back.
+#[derive(Clone, Debug)]
+pub struct Checkpoint<const D: usize> {
+    /// The particles, every field, in slot order.
+    pub particles: Particles<D>,
+    /// The simulation's scalar state.
+    pub state: SimState,
+    /// Hash of the deck text the run started from.
+    pub deck_hash: u64,
+    /// The driver's own state (JSON).
+    pub driver_json: String,
+}
+
+fn vectors<const D: usize>(v: &[Vector<D>]) -> FieldData {
+    FieldData::F64 {
+        data: v
+            .iter()
+            .flat_map(|x| x.iter().copied().collect::<Vec<_>>())
+            .collect(),
+        shape: vec![v.len(), D],
+    }
+}
+
+fn matrices<const D: usize>(v: &[Matrix<D>]) -> FieldData {
+    FieldData::F64 {
+        data: v
+            .iter()
+            .flat_map(|m| m.iter().copied().collect::<Vec<_>>())
+            .collect(),
+        shape: vec![v.len(), D, D],
+    }
+}
+
+/// Writes `checkpoint.h5` atomically.
+pub fn write_checkpoint<const D: usize>(
+    path: &Path,
+    deck: &str,
+    deck_hash: u64,
+    p: &Particles<D>,
+    state: &SimState,
+    driver_json: &str,
+) -> Result<(), IoError> {
+    let s = |v: &[f64]| FieldData::scalar(v.to_vec());
+    let mut f: Vec<(String, FieldData)> = vec![
+        ("id".into(), FieldData::U64(p.id.clone())),
+        ("material".into(), FieldData::U32(p.material.clone())),
+        ("body".into(), FieldData::U32(p.body.clone())),
+        (
+            "fixed".into(),
+            FieldData::U32(p.fixed.iter().map(|&b| b as u32).collect()),
+        ),
+        ("x".into(), vectors(&p.x)),
+        ("v".into(), vectors(&p.v)),
+        ("m".into(), s(&p.m)),
+        ("rho".into(), s(&p.rho)),
+        ("e".into(), s(&p.e)),
+        ("h".into(), s(&p.h)),
+        ("p".into(), s(&p.p)),
+        ("c".into(), s(&p.c)),
+        ("dvdt".into(), vectors(&p.dvdt)),
+        ("dedt".into(), s(&p.dedt)),
+        ("drhodt".into(), s(&p.drhodt)),
+        ("dhdt".into(), s(&p.dhdt)),
+        ("mu_max".into(), s(&p.mu_max)),
+        ("vrel_max".into(), s(&p.vrel_max)),
+    ];
+    if let Some(st) = &p.stress {
+        f.push(("s".into(), matrices(&st.s)));
+        f.push(("dsdt".into(), matrices(&st.dsdt)));
+        f.push(("grad_v".into(), matrices(&st.grad_v)));
+        f.push(("eps_p".into(), s(&st.eps_p)));
+        f.push(("eps_dot".into(), s(&st.eps_dot)));
+        f.push(("spacing".into(), s(&st.spacing)));
+    }
+    let v = &state.next_vote;
+    let crit = Criterion::ALL
+        .iter()
+        .position(|c| *c == v.criterion)
+        .unwrap_or(0) as u64;
+    f.push((
+        "state_f64".into(),
+        FieldData::scalar(vec![
+            state.time,
+            state.last_dt,
+            state.first_dt,
+            state.boundary_work,
+            v.dt,
+        ]),
+    ));
+    f.push((
+        "state_u64".into(),
+        FieldData::U64(vec![
+            FORMAT_VERSION,
+            deck_hash,
+            state.step,
+            v.particle,
+            u64::from(v.material),
+            crit,
+        ]),
+    ));
+    f.push((
+        "dt_counts".into(),
+        FieldData::U64(
+            Criterion::ALL
+                .iter()
+                .map(|c| *state.dt_counts.get(c).unwrap_or(&0))
+                .collect(),
+        ),
+    ));
+    if !state.eta.is_empty() {
+        f.push(("eta".into(), s(&state.eta)));
+    }
+    f.push((
+        "driver_json".into(),
+        FieldData::U32(driver_json.bytes().map(u32::from).collect()),
+    ));
+    let frame = Frame {
+        time: state.time,
+        step: state.step,
+        fields: f,
+    };
+    let bytes = encode_file(path, D, deck, &[frame])?;
+    write_atomic(path, &bytes)
+}
+
+fn bad(path: &Path, reason: impl Into<String>) -> IoError {
+    IoError::Read {
+        path: path.to_path_buf(),
+        reason: reason.into(),
+    }
+}
+
+/// Reads a checkpoint written by [`write_checkpoint`] in dimension D, checking its format version.
+pub fn read_checkpoint<const D: usize>(path: &Path) -> Result<Checkpoint<D>, IoError> {
+    let file = read_snapshots(path)?;
+    if file.dimension != D {
+        return Err(bad(
+            path,
+            format!("a {}D checkpoint, but the deck is {D}D", file.dimension),
+        ));
+    }
+    let frame = file
+        .frames
+        .into_iter()
+        .next()
+        .ok_or_else(|| bad(path, "no state group: not a breakup checkpoint"))?;
+    let get = |name: &str| {
+        frame.field(name).ok_or_else(|| {
+            bad(
+                path,
+                format!("no dataset `{name}`: not a breakup checkpoint"),
+            )
+        })
+    };
+    let u64s = |name: &str| match get(name)? {
+        FieldData::U64(v) => Ok(v.clone()),
+        _ => Err(bad(path, format!("`{name}` is not u64"))),
+    };
+    let u32s = |name: &str| match get(name)? {
+        FieldData::U32(v) => Ok(v.clone()),
+        _ => Err(bad(path, format!("`{name}` is not u32"))),
+    };
+    let f64s = |name: &str| match get(name)? {
+        FieldData::F64 { data, .. } => Ok(data.clone()),
+        _ => Err(bad(path, format!("`{name}` is not f64"))),
+    };
+    let state_u = u64s("state_u64")?;
+    if state_u.len() != 6 {
+        return Err(bad(path, "`state_u64` has the wrong length"));
+    }
+    if state_u[0] != FORMAT_VERSION {
+        return Err(bad(
+            path,
+            format!(
+                "checkpoint format version {} is not the version {FORMAT_VERSION} this breakup reads",
+                state_u[0]
+            ),
+        ));
+    }
+    let ids = u64s("id")?;
+    let n = ids.len();
+    let vecs = |name: &str| -> Result<Vec<Vector<D>>, IoError> {
+        let d = f64s(name)?;
+        if d.len() != n * D {
+            return Err(bad(path, format!("`{name}` has the wrong size")));
+        }
+        Ok(d.chunks(D).map(Vector::<D>::from_column_slice).collect())
+    };
+    let mats = |name: &str| -> Result<Vec<Matrix<D>>, IoError> {
+        let d = f64s(name)?;
+        if d.len() != n * D * D {
+            return Err(bad(path, format!("`{name}` has the wrong size")));
+        }
+        Ok(d.chunks(D * D)
+            .map(Matrix::<D>::from_column_slice)
+            .collect())
+    };
+    let sc = |name: &str| -> Result<Vec<f64>, IoError> {
+        let d = f64s(name)?;
+        if d.len() != n {
+            return Err(bad(path, format!("`{name}` has the wrong size")));
+        }
+        Ok(d)
+    };
+    let stress = if frame.field("s").is_some() {
+        Some(StressFields {
+            s: mats("s")?,
+            dsdt: mats("dsdt")?,
+            s_half: vec![Matrix::<D>::zeros(); n],
+            eps_p: sc("eps_p")?,
+            eps_dot: sc("eps_dot")?,
+            grad_v: mats("grad_v")?,
+            spacing: sc("spacing")?,
+        })
+    } else {
+        None
+    };
+    let particles = Particles {
+        id: ids,
+        material: u32s("material")?,
+        body: u32s("body")?,
+        fixed: u32s("fixed")?.into_iter().map(|b| b != 0).collect(),
+        x: vecs("x")?,
+        v: vecs("v")?,
+        m: sc("m")?,
+        rho: sc("rho")?,
+        e: sc("e")?,
+        h: sc("h")?,
+        p: sc("p")?,
+        c: sc("c")?,
+        dvdt: vecs("dvdt")?,
+        dedt: sc("dedt")?,
+        drhodt: sc("drhodt")?,
+        dhdt: sc("dhdt")?,
+        mu_max: sc("mu_max")?,
+        vrel_max: sc("vrel_max")?,
+        stress,
+    };
+    if particles.material.len() != n || particles.body.len() != n || particles.fixed.len() != n {
+        return Err(bad(path, "particle fields of different lengths"));
+    }
+    let sf = f64s("state_f64")?;
+    if sf.len() != 5 {
+        return Err(bad(path, "`state_f64` has the wrong length"));
+    }
+    let counts = u64s("dt_counts")?;
+    let dt_counts = Criterion::ALL
+        .iter()
+        .zip(counts)
+        .filter(|(_, k)| *k > 0)
+        .map(|(c, k)| (*c, k))
+        .collect();
+    let criterion = *Criterion::ALL
+        .get(state_u[5] as usize)
+        .ok_or_else(|| bad(path, "unknown time-step criterion"))?;
+    let state = SimState {
+        time: sf[0],
+        step: state_u[2],
+        last_dt: sf[1],
+        first_dt: sf[2],
+        boundary_work: sf[3],
+        next_vote: DtVote {
+            dt: sf[4],
+            criterion,
+            particle: state_u[3],
+            material: state_u[4] as u32,
+        },
+        dt_counts,
+        eta: if frame.field("eta").is_some() {
+            f64s("eta")?
+        } else {
+            Vec::new()
+        },
+    };
+    let bytes: Vec<u8> = u32s("driver_json")?.into_iter().map(|b| b as u8).collect();
+    let driver_json =
+        String::from_utf8(bytes).map_err(|_| bad(path, "driver state is not UTF-8"))?;
+    Ok(Checkpoint {
+        particles,
+        state,
+        deck_hash: state_u[1],
+        driver_json,
+    })
+}

@@ -1,0 +1,82 @@
+//! The scalar state of a [`Simulation`] beyond its particles, for checkpoints: with the particles
+//! (every field, in slot order) it is everything the next step reads, so a restored run
+//! continues bit for bit.
+
+use super::{SimError, Simulation, SphOptions};
+use crate::material::Material;
+use crate::sph::timestep::{Criterion, DtVote};
+use crate::sph::Particles;
+use std::collections::BTreeMap;
+
+/// Everything of a simulation but its particles and materials.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimState {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// The last step, s.
+    pub last_dt: f64,
+    /// The first step, s.
+    pub first_dt: f64,
+    /// Work done on fixed particles, J.
+    pub boundary_work: f64,
+    /// The particles' vote for the next step.
+    pub next_vote: DtVote,
+    /// Steps limited by each criterion.
+    pub dt_counts: BTreeMap<Criterion, u64>,
+    /// η_i of variable h with summation density (empty otherwise), in slot order.
+    pub eta: Vec<f64>,
+}
+
+impl<const D: usize> Simulation<D> {
+    /// The scalar state, for a checkpoint.
+    pub fn state(&self) -> SimState {
+        SimState {
+            time: self.time,
+            step: self.step,
+            last_dt: self.last_dt,
+            first_dt: self.first_dt,
+            boundary_work: self.boundary_work,
+            next_vote: self.next_vote,
+            dt_counts: self.dt_counts.clone(),
+            eta: self.eta.clone(),
+        }
+    }
+
+    /// Rebuilds a simulation from checkpointed particles and state, without evaluating anything:
+    /// the derivatives, pressures and votes in `particles` and `state` are those the
+    /// uninterrupted run had after the same step.
+    pub fn restore(
+        particles: Particles<D>,
+        materials: Vec<Material>,
+        options: SphOptions,
+        state: SimState,
+    ) -> Result<Self, SimError> {
+        let had_stress = particles.stress.is_some();
+        let mut sim = Simulation::build(particles, materials, options)?;
+        if sim.particles.stress.is_some() != had_stress {
+            return Err(SimError::Material {
+                material: "-".into(),
+                message: "the checkpoint's strength fields do not match the deck's materials"
+                    .into(),
+            });
+        }
+        if !state.eta.is_empty() && state.eta.len() != sim.particles.len() {
+            return Err(SimError::Material {
+                material: "-".into(),
+                message: "the checkpoint's smoothing-length factors do not match its particles"
+                    .into(),
+            });
+        }
+        sim.time = state.time;
+        sim.step = state.step;
+        sim.last_dt = state.last_dt;
+        sim.first_dt = state.first_dt;
+        sim.boundary_work = state.boundary_work;
+        sim.next_vote = state.next_vote;
+        sim.dt_counts = state.dt_counts;
+        sim.eta = state.eta;
+        Ok(sim)
+    }
+}

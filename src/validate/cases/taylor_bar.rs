@@ -1,0 +1,60 @@
+//! `taylor_bar`: the copper Taylor impact in 3D, 227 m/s onto a rigid wall (mirror symmetry),
+//! against the final length of ../shared/references/experiments.toml
+//! [experiments.taylor.copper_bilinear_227] (21.4 mm, marked unverified there: the nearest we
+//! have to a measured value for this bilinear copper); the final foot radius is reported.
+//!
+//! Lengths are lattice extents: (max z − min z) + Δx of the rod's particles, so the initial
+//! rod measures exactly L0. Tolerance 3 % at the finest resolution (coarser rows report).
+
+use super::RowBuilder;
+use crate::validate::{advance, factors, scene_at, simulation, Level, Row, ValidateError};
+
+const DECK: &str = include_str!("../../../validation/taylor_bar/deck.toml");
+const FILE: &str = "validation/taylor_bar/deck.toml";
+/// Final length of the reference, m.
+pub const FINAL_LENGTH: f64 = 0.0214;
+/// Relative tolerance of the final length (issue: within 3 %).
+pub const LENGTH_TOLERANCE: f64 = 0.03;
+
+pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
+    let mut rows = Vec::new();
+    let fs = factors(level);
+    for (k, &f) in fs.iter().enumerate() {
+        let scene = scene_at(FILE, DECK, f)?;
+        let dx = scene.deck.bodies[0].spacing;
+        let mut sim = simulation::<3>(&scene)?;
+        let wall = advance(&mut sim, scene.deck.simulation.end_time)?;
+        let p = &sim.particles;
+        let rod: Vec<usize> = (0..p.len()).filter(|&i| p.body[i] == 0).collect();
+        let zmax = rod
+            .iter()
+            .map(|&i| p.x[i][2])
+            .fold(f64::NEG_INFINITY, f64::max);
+        let zmin = rod.iter().map(|&i| p.x[i][2]).fold(f64::INFINITY, f64::min);
+        let length = zmax - zmin + dx;
+        // Foot radius: the largest radial position within one spacing of the wall, + Δx/2.
+        let foot = rod
+            .iter()
+            .filter(|&&i| p.x[i][2] - zmin < dx)
+            .map(|&i| (p.x[i][0].powi(2) + p.x[i][1].powi(2)).sqrt())
+            .fold(0.0, f64::max)
+            + 0.5 * dx;
+        let err = (length - FINAL_LENGTH).abs() / FINAL_LENGTH;
+        let finest = k + 1 == fs.len() && level == Level::Full;
+        let rb = RowBuilder {
+            case: "taylor_bar",
+            resolution: format!("R0/dx={:.0}", 0.0032 / dx),
+            sim: &sim,
+            wall_s: wall,
+        };
+        let tol = if finest {
+            LENGTH_TOLERANCE
+        } else {
+            f64::INFINITY
+        };
+        rows.push(rb.row("final_length_rel_err", err, tol, err <= tol));
+        rows.push(rb.row("final_length_mm", length * 1e3, f64::INFINITY, true));
+        rows.push(rb.row("foot_radius_mm", foot * 1e3, f64::INFINITY, true));
+    }
+    Ok(rows)
+}

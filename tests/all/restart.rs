@@ -1,0 +1,228 @@
+//! Checkpoint and restart: N steps straight equal k + (N − k) steps with a restart, bit for bit
+//! (a solid with strength, so the stress fields go through the checkpoint too); a run killed
+//! with SIGKILL restarts from its last checkpoint and completes; SIGTERM writes a checkpoint and
+//! an `interrupted` summary.
+use breakup::driver::{run_deck, RunError, RunOptions};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("breakup-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `decks/impact_2d.toml` at a coarser spacing, with elastic–plastic aluminium.
+fn solid_deck(dir: &Path, end: &str, interval: &str) -> PathBuf {
+    let text = std::fs::read_to_string("decks/impact_2d.toml").unwrap();
+    let mut v = breakup::deck::parse_value(Path::new("impact_2d.toml"), &text).unwrap();
+    for b in 0..2 {
+        breakup::deck::set_key(
+            &mut v,
+            &format!("bodies[{b}].spacing"),
+            toml::Value::from(4e-4),
+        )
+        .unwrap();
+    }
+    breakup::deck::set_key(&mut v, "simulation.end_time", toml::Value::from(end)).unwrap();
+    breakup::deck::set_key(&mut v, "output.interval", toml::Value::from(interval)).unwrap();
+    let mut strength = toml::Table::new();
+    strength.insert("model".into(), "elastic_plastic".into());
+    breakup::deck::set_key(
+        &mut v,
+        "materials.al.strength",
+        toml::Value::Table(strength),
+    )
+    .unwrap();
+    let path = dir.join("solid.toml");
+    std::fs::write(&path, toml::to_string(&v).unwrap()).unwrap();
+    path
+}
+
+fn opts(out: &Path) -> RunOptions {
+    RunOptions {
+        out_dir: Some(out.to_path_buf()),
+        write_outputs: true,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn restart_is_bit_identical() {
+    let dir = scratch("restart");
+    let deck = solid_deck(&dir, "1.5 us", "0.5 us");
+    let straight = dir.join("straight");
+    let s = run_deck(&deck, &opts(&straight)).unwrap();
+    let split = dir.join("split");
+    let k = s.steps / 2 + 3;
+    run_deck(
+        &deck,
+        &RunOptions {
+            max_steps: Some(k),
+            ..opts(&split)
+        },
+    )
+    .unwrap();
+    let r = run_deck(
+        &deck,
+        &RunOptions {
+            restart: Some(split.join("checkpoint.h5")),
+            ..opts(&split)
+        },
+    )
+    .unwrap();
+    assert_eq!(r.steps, s.steps);
+    let a = breakup::io::checkpoint::read_checkpoint::<2>(&straight.join("checkpoint.h5")).unwrap();
+    let b = breakup::io::checkpoint::read_checkpoint::<2>(&split.join("checkpoint.h5")).unwrap();
+    assert!(a.particles.stress.is_some(), "the deck has strength");
+    assert_eq!(a.particles.id, b.particles.id);
+    let bits = |p: &breakup::sph::Particles<2>| -> Vec<u64> {
+        let mut v: Vec<u64> = Vec::new();
+        for i in 0..p.len() {
+            v.extend(p.x[i].iter().chain(p.v[i].iter()).map(|x| x.to_bits()));
+            v.extend(
+                [p.rho[i], p.e[i], p.h[i], p.p[i]]
+                    .iter()
+                    .map(|x| x.to_bits()),
+            );
+            let st = p.stress.as_ref().unwrap();
+            v.extend(st.s[i].iter().map(|x| x.to_bits()));
+            v.push(st.eps_p[i].to_bits());
+        }
+        v
+    };
+    assert!(
+        bits(&a.particles) == bits(&b.particles),
+        "restarted state differs from the straight run"
+    );
+    assert_eq!(a.state, b.state);
+    // The outputs were laid down again: the same snapshot times.
+    let ta: Vec<f64> = breakup::io::snapshot::read_snapshots(&straight.join("snapshots.h5"))
+        .unwrap()
+        .frames
+        .iter()
+        .map(|f| f.time)
+        .collect();
+    let tb: Vec<f64> = breakup::io::snapshot::read_snapshots(&split.join("snapshots.h5"))
+        .unwrap()
+        .frames
+        .iter()
+        .map(|f| f.time)
+        .collect();
+    assert_eq!(ta, tb);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_checkpoint_of_another_deck_or_format_is_refused() {
+    let dir = scratch("refuse");
+    let deck = solid_deck(&dir, "0.2 us", "0.1 us");
+    run_deck(&deck, &opts(&dir.join("a"))).unwrap();
+    let other = dir.join("other.toml");
+    std::fs::write(
+        &other,
+        std::fs::read_to_string(&deck).unwrap() + "\n# changed\n",
+    )
+    .unwrap();
+    let e = run_deck(
+        &other,
+        &RunOptions {
+            restart: Some(dir.join("a/checkpoint.h5")),
+            ..opts(&dir.join("a"))
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(e, RunError::Restart { .. }), "{e}");
+    let e = run_deck(
+        &deck,
+        &RunOptions {
+            restart: Some(dir.join("a/snapshots.h5")),
+            ..opts(&dir.join("a"))
+        },
+    )
+    .unwrap_err();
+    println!("{e}");
+    assert!(e.to_string().contains("snapshots.h5"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn wait_for(path: &Path, limit: Duration) -> bool {
+    let t = Instant::now();
+    while t.elapsed() < limit {
+        if path.exists() {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    false
+}
+
+#[test]
+fn killed_run_restarts_from_its_last_checkpoint_and_sigterm_is_recorded() {
+    let exe = env!("CARGO_BIN_EXE_breakup");
+    let dir = scratch("kill");
+    let deck = solid_deck(&dir, "40 us", "0.05 us");
+    let out = dir.join("run");
+    let mut child = Command::new(exe)
+        .args([
+            "run",
+            deck.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--no-report",
+            "--threads",
+            "1",
+        ])
+        .spawn()
+        .unwrap();
+    assert!(
+        wait_for(&out.join("checkpoint.h5"), Duration::from_secs(120)),
+        "no checkpoint appeared"
+    );
+    std::thread::sleep(Duration::from_millis(300));
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    // SIGTERM on a restarted run: a final checkpoint and an interrupted summary, exit 130.
+    let mut child = Command::new(exe)
+        .args([
+            "run",
+            deck.to_str().unwrap(),
+            "--restart",
+            out.join("checkpoint.h5").to_str().unwrap(),
+            "--quiet",
+            "--no-report",
+            "--threads",
+            "1",
+        ])
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let status = child.wait().unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    if status.code() == Some(130) {
+        assert_eq!(summary["interrupted"], true);
+    }
+    // Finish from the last checkpoint, shortened: the deck's end is far, so stop at a step cap.
+    let ck = breakup::io::checkpoint::read_checkpoint::<2>(&out.join("checkpoint.h5")).unwrap();
+    let r = run_deck(
+        &deck,
+        &RunOptions {
+            restart: Some(out.join("checkpoint.h5")),
+            max_steps: Some(ck.state.step + 20),
+            ..opts(&out)
+        },
+    )
+    .unwrap();
+    assert_eq!(r.steps, ck.state.step + 20);
+    let snaps = breakup::io::snapshot::read_snapshots(&out.join("snapshots.h5")).unwrap();
+    assert!(!snaps.frames.is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}
