@@ -264,7 +264,7 @@ impl<const D: usize> Simulation<D> {
                     &self.neighbors,
                     self.options.solid.corrected_gradient,
                 );
-                stress::update_stress_rates(&mut st, &p.material, &p.fixed, &self.strength);
+                stress::update_stress_rates(&mut st, &p.material, &self.strength);
                 solid::solid_forces::<D, K>(
                     p,
                     &st,

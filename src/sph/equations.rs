@@ -144,7 +144,7 @@ pub fn forces<const D: usize, K: KernelShape>(
         let moving = if p.fixed[i] { 0.0 } else { 1.0 };
         p.dvdt[i] = s.a * moving;
         p.dedt[i] = s.de;
-        p.drhodt[i] = s.drho * moving;
+        p.drhodt[i] = s.drho;
         p.mu_max[i] = s.mu_max;
         p.vrel_max[i] = s.vrel_max;
         p.dhdt[i] = if opt.variable_h && opt.integrate_h && !p.fixed[i] {

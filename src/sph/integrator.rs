@@ -8,7 +8,9 @@
 //! 3. forces at tₙ₊₁ (done by the caller);
 //! 4. `kick2`: vₙ₊₁ = v½ + aₙ₊₁ dt/2, and likewise e, ρ (continuity) and h.
 //!
-//! Fixed particles are never moved. With summation density, ρ is recomputed from positions at
+//! Fixed particles are never moved and keep their internal energy (the work done on them is
+//! the budget's boundary work), but their density (continuity) and deviatoric stress evolve, so
+//! that a clamp or wall carries stress like the matter it holds. With summation density, ρ is recomputed from positions at
 //! step 3 and is not integrated.
 
 use super::particles::{Particles, Vector};
@@ -92,10 +94,6 @@ pub fn kick_drift<const D: usize>(
             .zip(st.s_half.par_iter_mut())
             .enumerate()
             .for_each(|(i, (s, sh))| {
-                if fixed[i] {
-                    *sh = *s;
-                    return;
-                }
                 *sh = *s + dsdt[i] * hdt;
                 *s = *sh + dsdt[i] * hdt;
             });
@@ -106,10 +104,6 @@ pub fn kick_drift<const D: usize>(
             .zip(half.rho.par_iter_mut())
             .enumerate()
             .for_each(|(i, (rho, rh))| {
-                if fixed[i] {
-                    *rh = *rho;
-                    return;
-                }
                 *rh = *rho + drhodt[i] * hdt;
                 *rho = *rh + drhodt[i] * hdt;
             });
@@ -145,16 +139,12 @@ pub fn kick<const D: usize>(
     if let Some(st) = p.stress.as_mut() {
         let (dsdt, s_half) = (&st.dsdt, &st.s_half);
         st.s.par_iter_mut().enumerate().for_each(|(i, s)| {
-            if !fixed[i] {
-                *s = s_half[i] + dsdt[i] * hdt;
-            }
+            *s = s_half[i] + dsdt[i] * hdt;
         });
     }
     if integrate_density {
         p.rho.par_iter_mut().enumerate().for_each(|(i, rho)| {
-            if !fixed[i] {
-                *rho = half.rho[i] + drhodt[i] * hdt;
-            }
+            *rho = half.rho[i] + drhodt[i] * hdt;
         });
     }
 }

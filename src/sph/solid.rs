@@ -231,7 +231,13 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
                     if let Some((a, r_t)) = &art {
                         let dp = 0.5 * (st.spacing[i] + st.spacing[j]);
                         let f = K::w(r, hij, D) / K::w(dp, hij, D);
-                        sym += (r_t[i] + r_t[j]) * f.powf(a.n);
+                        let fn_ = if a.n == 4.0 {
+                            let f2 = f * f;
+                            f2 * f2
+                        } else {
+                            f.powf(a.n)
+                        };
+                        sym += (r_t[i] + r_t[j]) * fn_;
                     }
                     t += sym;
                     s.a += t * grad * mj;
@@ -251,7 +257,7 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
         let moving = if p.fixed[i] { 0.0 } else { 1.0 };
         p.dvdt[i] = s.a * moving;
         p.dedt[i] = s.de;
-        p.drhodt[i] = s.drho * moving;
+        p.drhodt[i] = s.drho;
         p.mu_max[i] = s.mu_max;
         p.vrel_max[i] = s.vrel_max;
         p.dhdt[i] = if opt.variable_h && opt.integrate_h && !p.fixed[i] {

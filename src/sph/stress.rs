@@ -111,7 +111,6 @@ pub type StrengthTable = [Option<StrengthParams>];
 pub fn update_stress_rates<const D: usize>(
     st: &mut StressFields<D>,
     material: &[u32],
-    fixed: &[bool],
     table: &StrengthTable,
 ) {
     let (grad, s) = (&st.grad_v, &st.s);
@@ -120,7 +119,7 @@ pub fn update_stress_rates<const D: usize>(
         .zip(st.eps_dot.par_iter_mut())
         .enumerate()
         .for_each(|(i, (ds, ed))| match &table[material[i] as usize] {
-            Some(sp) if !fixed[i] => {
+            Some(sp) => {
                 let (rate, eps_dot) = stress_rate(&grad[i], &s[i], sp.shear_modulus);
                 *ds = rate;
                 *ed = eps_dot;
