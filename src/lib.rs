@@ -1,7 +1,7 @@
 //! # breakup
 //!
 //! Satellite breakup under hypervelocity impact. This crate is the SPH half of the design in
-//! `../shared/DESIGN.md`, as built so far (the rigid world, coupling, strength, reports and
+//! `../shared/DESIGN.md` plus the rigid world, as built so far (coupling, strength, reports and
 //! sweeps are later issues and do not exist yet):
 //!
 //! ```text
@@ -23,6 +23,9 @@
 //! - [`sim`]: `Simulation<D>`, the step as named stages; only what the deck needs runs (no
 //!   summation pass with continuity density, no viscosity terms with α = β = 0, no h update with
 //!   constant h).
+//! - [`rigid`]: the rapier world (bodies, colliders, breakable joints, momentum totals, 2D
+//!   prisms) and the URDF satellite loader; `satellites/generic_satellite.urdf` is the paper's
+//!   Figure 1 satellite. Not yet coupled to SPH (no waking or freezing).
 //! - [`driver`]: a run from deck to outputs; [`io`]: atomic writes, HDF5 snapshots (pure Rust).
 //! - [`validate`]: exact solutions (Riemann, Noh, Sedov, Hugoniot) and the cases of
 //!   `breakup validate`; [`cli`]: the command line.
@@ -38,6 +41,7 @@ pub mod deck;
 pub mod driver;
 pub mod io;
 pub mod material;
+pub mod rigid;
 pub mod sim;
 pub mod sph;
 pub mod units;

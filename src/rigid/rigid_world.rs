@@ -1,0 +1,469 @@
+//! [`RigidWorld`]: the rapier world of a scene's rigid matter (satellite links, cold debris),
+//! addressed by our own [`BodyId`]s and names, with breakable joints and conserved totals.
+//!
+//! Orbit has no gravity, so the default is none. Bodies never sleep (a slowly tumbling fragment
+//! must keep moving). Contacts between the colliders of one *assembly* (the links of one intact
+//! satellite, which overlap by design: a tank inside the bus) are filtered out by a pair hook.
+//!
+//! **Rotation.** rapier's own gyroscopic term (an explicit step renormalised to keep |L| in the
+//! body frame) lets the world-frame angular momentum of an asymmetric tumbling body drift at
+//! O((ω dt)²) per step. [`Gyroscopic::MomentumConserving`] (the default) switches it off and
+//! after each step sets every body's ω = I(q_new)⁻¹ I(q_old) ω: the solver's velocities carry
+//! its momentum at the pose where it was computed, and the free rotation then keeps each body's
+//! spin angular momentum exactly, so the total is conserved to round-off by the rotation update.
+//!
+//! **Joint breakup.** rapier solves a step as `num_solver_iterations` substeps and keeps the
+//! last substep's joint impulse, so a joint's reaction is impulse / (dt / substeps) (measured:
+//! a spinning pair reads 1/4 of its centripetal force with impulse / dt at 4 substeps); a joint whose
+//! force or torque magnitude exceeds its threshold is removed and reported as a [`JointBreak`]
+//! (the load it carried in the step it broke).
+
+use super::body_desc::check_mass;
+use super::{
+    from_na, mat_from_na, to_na, BodyDesc, BodyId, BodyKind, Gyroscopic, JointBreak, JointDesc,
+    JointId, JointKind, RigidError, RigidOptions, StepEvents, Totals,
+};
+use nalgebra::{Isometry3, Point3, Vector3};
+use rapier3d_f64::math::{Rotation, Vector};
+use rapier3d_f64::prelude::*;
+use std::collections::BTreeMap;
+use std::sync::mpsc::{channel, Receiver};
+
+struct BodyEntry {
+    name: String,
+    handle: RigidBodyHandle,
+}
+
+struct JointEntry {
+    name: String,
+    handle: Option<ImpulseJointHandle>,
+    bodies: (BodyId, BodyId),
+    max_force: Option<f64>,
+    max_torque: Option<f64>,
+}
+
+/// Filters contacts between colliders of one assembly (user data's high 64 bits).
+struct AssemblyFilter;
+
+impl PhysicsHooks for AssemblyFilter {
+    fn filter_contact_pair(&self, c: &PairFilterContext) -> Option<SolverFlags> {
+        let a1 = c.colliders[c.collider1].user_data >> 64;
+        let a2 = c.colliders[c.collider2].user_data >> 64;
+        if a1 != 0 && a1 == a2 {
+            None
+        } else {
+            Some(SolverFlags::COMPUTE_RIGID_IMPULSES)
+        }
+    }
+}
+
+/// The rapier world of a scene's rigid matter.
+pub struct RigidWorld {
+    options: RigidOptions,
+    params: IntegrationParameters,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: DefaultBroadPhase,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    collector: ChannelEventCollector,
+    collision_recv: Receiver<CollisionEvent>,
+    force_recv: Receiver<ContactForceEvent>,
+    entries: Vec<BodyEntry>,
+    by_name: BTreeMap<String, BodyId>,
+    joints: Vec<JointEntry>,
+    time: f64,
+    steps: u64,
+}
+
+impl RigidWorld {
+    /// An empty world.
+    pub fn new(options: RigidOptions) -> Self {
+        let params = IntegrationParameters {
+            num_solver_iterations: options.solver_iterations.max(1),
+            normalized_max_linear_velocity: options.max_linear_velocity,
+            max_ccd_substeps: 0,
+            ..Default::default()
+        };
+        let (cs, collision_recv) = channel();
+        let (fs, force_recv) = channel();
+        let (ts, _) = channel();
+        Self {
+            options,
+            params,
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: DefaultBroadPhase::default(),
+            narrow_phase: NarrowPhase::new(),
+            bodies: RigidBodySet::new(),
+            colliders: ColliderSet::new(),
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            collector: ChannelEventCollector::new(cs, fs, ts),
+            collision_recv,
+            force_recv,
+            entries: Vec::new(),
+            by_name: BTreeMap::new(),
+            joints: Vec::new(),
+            time: 0.0,
+            steps: 0,
+        }
+    }
+
+    /// The options the world was built with.
+    pub fn options(&self) -> &RigidOptions {
+        &self.options
+    }
+
+    /// Adds a body with its colliders; mass properties are set explicitly from `desc`. In 2D
+    /// the locked velocity components (z, ω_x, ω_y) are dropped: rapier's `LockedAxes` only
+    /// stops the solver from changing them.
+    pub fn add_body(&mut self, mut desc: BodyDesc) -> Result<BodyId, RigidError> {
+        (desc.linvel, desc.angvel) = self.planar(desc.linvel, desc.angvel);
+        if self.by_name.contains_key(&desc.name) {
+            return Err(RigidError::Duplicate {
+                what: "body",
+                name: desc.name,
+            });
+        }
+        if desc.kind == BodyKind::Dynamic {
+            check_mass(&desc.name, desc.mass, &desc.inertia)?;
+        }
+        let id = BodyId(self.entries.len());
+        let builder = match desc.kind {
+            BodyKind::Dynamic => RigidBodyBuilder::dynamic(),
+            BodyKind::Fixed => RigidBodyBuilder::fixed(),
+        };
+        let mut builder = builder
+            .pose(desc.pose.into())
+            .can_sleep(false)
+            .gyroscopic_forces_enabled(self.options.gyroscopic == Gyroscopic::Rapier)
+            .user_data(id.0 as u128);
+        if desc.kind == BodyKind::Dynamic {
+            let com = from_na(&desc.local_com.coords);
+            builder = builder
+                .additional_mass_properties(MassProperties::with_inertia_matrix(
+                    com,
+                    desc.mass,
+                    mat_from_na(&desc.inertia),
+                ))
+                .linvel(from_na(&desc.linvel))
+                .angvel(from_na(&desc.angvel));
+        }
+        if self.options.two_d {
+            builder = builder.locked_axes(
+                LockedAxes::TRANSLATION_LOCKED_Z
+                    | LockedAxes::ROTATION_LOCKED_X
+                    | LockedAxes::ROTATION_LOCKED_Y,
+            );
+        }
+        let handle = self.bodies.insert(builder);
+        let user = ((desc.assembly as u128) << 64) | id.0 as u128;
+        for c in desc.colliders {
+            let collider = ColliderBuilder::new(c.shape)
+                .position(c.pose.into())
+                .density(0.0)
+                .friction(c.friction)
+                .restitution(c.restitution)
+                .user_data(user)
+                .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
+                .active_events(ActiveEvents::COLLISION_EVENTS | ActiveEvents::CONTACT_FORCE_EVENTS)
+                .contact_force_event_threshold(0.0);
+            self.colliders
+                .insert_with_parent(collider, handle, &mut self.bodies);
+        }
+        self.bodies[handle].recompute_mass_properties_from_colliders(&self.colliders);
+        self.by_name.insert(desc.name.clone(), id);
+        self.entries.push(BodyEntry {
+            name: desc.name,
+            handle,
+        });
+        Ok(id)
+    }
+
+    /// Adds a joint (contacts between its two bodies disabled).
+    pub fn add_joint(&mut self, desc: JointDesc) -> Result<JointId, RigidError> {
+        if self.joints.iter().any(|j| j.name == desc.name) {
+            return Err(RigidError::Duplicate {
+                what: "joint",
+                name: desc.name,
+            });
+        }
+        let handle = |b: BodyId| self.entries.get(b.0).map(|e| e.handle);
+        let (h1, h2) = match (handle(desc.body1), handle(desc.body2)) {
+            (Some(h1), Some(h2)) => (h1, h2),
+            (None, _) => return Err(unknown(desc.name, desc.body1)),
+            (_, None) => return Err(unknown(desc.name, desc.body2)),
+        };
+        let mask = match desc.kind {
+            JointKind::Fixed => JointAxesMask::LOCKED_FIXED_AXES,
+            JointKind::Revolute { .. } => JointAxesMask::LOCKED_REVOLUTE_AXES,
+        };
+        let mut builder = GenericJointBuilder::new(mask)
+            .local_frame1(desc.frame1.into())
+            .local_frame2(desc.frame2.into())
+            .contacts_enabled(false);
+        if let JointKind::Revolute { limits: Some(l) } = desc.kind {
+            builder = builder.limits(JointAxis::AngX, l);
+        }
+        let jh = self.impulse_joints.insert(h1, h2, builder.build(), true);
+        let id = JointId(self.joints.len());
+        self.joints.push(JointEntry {
+            name: desc.name,
+            handle: Some(jh),
+            bodies: (desc.body1, desc.body2),
+            max_force: desc.max_force,
+            max_torque: desc.max_torque,
+        });
+        Ok(id)
+    }
+
+    /// Advances the world by `dt` seconds, then breaks overloaded joints.
+    pub fn step(&mut self, dt: f64) -> StepEvents {
+        self.params.dt = dt;
+        let conserve =
+            self.options.gyroscopic == Gyroscopic::MomentumConserving && !self.options.two_d;
+        let before: Vec<Rotation> = if conserve {
+            self.entries
+                .iter()
+                .map(|e| *self.bodies[e.handle].rotation())
+                .collect()
+        } else {
+            Vec::new()
+        };
+        self.pipeline.step(
+            from_na(&self.options.gravity),
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &AssemblyFilter,
+            &self.collector,
+        );
+        self.time += dt;
+        self.steps += 1;
+        if conserve {
+            for (e, q_old) in self.entries.iter().zip(before) {
+                let rb = &mut self.bodies[e.handle];
+                if rb.is_dynamic() {
+                    let mp = &rb.mass_properties().local_mprops;
+                    let l = world_inertia(mp, q_old, false) * rb.angvel();
+                    let w = world_inertia(mp, *rb.rotation(), true) * l;
+                    rb.set_angvel(w, false);
+                }
+            }
+        }
+        let mut events = StepEvents {
+            joint_breaks: self.break_joints(dt),
+            ..Default::default()
+        };
+        events.collisions.extend(self.collision_recv.try_iter());
+        events.contact_forces.extend(self.force_recv.try_iter());
+        events
+    }
+
+    fn break_joints(&mut self, dt: f64) -> Vec<JointBreak> {
+        let substeps = self.params.num_solver_iterations as f64;
+        let mut out = Vec::new();
+        for (k, j) in self.joints.iter_mut().enumerate() {
+            let Some(h) = j.handle else { continue };
+            let Some(joint) = self.impulse_joints.get(h) else {
+                continue;
+            };
+            let (force, torque) = reaction(&joint.impulses, dt / substeps);
+            let over = |x: f64, max: Option<f64>| max.is_some_and(|m| x > m);
+            if over(force, j.max_force) || over(torque, j.max_torque) {
+                self.impulse_joints.remove(h, true);
+                j.handle = None;
+                out.push(JointBreak {
+                    joint: JointId(k),
+                    name: j.name.clone(),
+                    bodies: j.bodies,
+                    force,
+                    torque,
+                    time: self.time,
+                });
+            }
+        }
+        out
+    }
+
+    /// Reaction (force N, torque N m) a joint carried in the last (sub)step of a step `dt`
+    /// (`None` once broken).
+    pub fn joint_reaction(&self, id: JointId, dt: f64) -> Option<(f64, f64)> {
+        let h = self.joints.get(id.0)?.handle?;
+        let substep = dt / self.params.num_solver_iterations as f64;
+        Some(reaction(&self.impulse_joints.get(h)?.impulses, substep))
+    }
+
+    /// Whether a joint is still in place.
+    pub fn joint_intact(&self, id: JointId) -> bool {
+        self.joints.get(id.0).is_some_and(|j| j.handle.is_some())
+    }
+
+    /// A joint by name.
+    pub fn joint_id(&self, name: &str) -> Option<JointId> {
+        self.joints.iter().position(|j| j.name == name).map(JointId)
+    }
+
+    /// Number of joints ever added (broken ones included).
+    pub fn joint_count(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// A body by name.
+    pub fn body_id(&self, name: &str) -> Option<BodyId> {
+        self.by_name.get(name).copied()
+    }
+
+    /// A body's name.
+    pub fn body_name(&self, id: BodyId) -> Option<&str> {
+        self.entries.get(id.0).map(|e| e.name.as_str())
+    }
+
+    /// Number of bodies.
+    pub fn body_count(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// The body a collider belongs to (for contact events).
+    pub fn collider_body(&self, c: ColliderHandle) -> Option<BodyId> {
+        let ud = self.colliders.get(c)?.user_data;
+        Some(BodyId((ud & u64::MAX as u128) as usize))
+    }
+
+    /// The rapier body (read-only access for queries the wrapper does not cover).
+    pub fn body(&self, id: BodyId) -> Option<&RigidBody> {
+        self.entries.get(id.0).map(|e| &self.bodies[e.handle])
+    }
+
+    /// Pose of a body frame in the world.
+    pub fn pose(&self, id: BodyId) -> Option<Isometry3<f64>> {
+        self.body(id).map(|b| (*b.position()).into())
+    }
+
+    /// Velocity of the centre of mass and angular velocity, world axes.
+    pub fn velocity(&self, id: BodyId) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        self.body(id)
+            .map(|b| (to_na(b.linvel()), to_na(b.angvel())))
+    }
+
+    /// The velocity with the components a 2D world locks removed (unchanged in 3D).
+    fn planar(&self, v: Vector3<f64>, w: Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        if self.options.two_d {
+            (Vector3::new(v.x, v.y, 0.0), Vector3::new(0.0, 0.0, w.z))
+        } else {
+            (v, w)
+        }
+    }
+
+    /// Sets a body's velocity (centre of mass, angular in world axes; 2D drops locked parts).
+    pub fn set_velocity(&mut self, id: BodyId, linvel: Vector3<f64>, angvel: Vector3<f64>) {
+        let (linvel, angvel) = self.planar(linvel, angvel);
+        if let Some(e) = self.entries.get(id.0) {
+            let rb = &mut self.bodies[e.handle];
+            rb.set_linvel(from_na(&linvel), true);
+            rb.set_angvel(from_na(&angvel), true);
+        }
+    }
+
+    /// Sets the external force and torque (about the centre of mass) on a body; they stay
+    /// applied every step until set again.
+    pub fn set_wrench(&mut self, id: BodyId, force: Vector3<f64>, torque: Vector3<f64>) {
+        if let Some(e) = self.entries.get(id.0) {
+            let rb = &mut self.bodies[e.handle];
+            rb.reset_forces(true);
+            rb.reset_torques(true);
+            rb.add_force(from_na(&force), true);
+            rb.add_torque(from_na(&torque), true);
+        }
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Mass, momenta (angular about `point`) and kinetic energy of the dynamic bodies.
+    pub fn totals(&self, point: &Point3<f64>) -> Totals {
+        let p = from_na(&point.coords);
+        let mut t = Totals {
+            mass: 0.0,
+            linear_momentum: Vector3::zeros(),
+            angular_momentum: Vector3::zeros(),
+            kinetic_translational: 0.0,
+            kinetic_rotational: 0.0,
+        };
+        let (mut lin, mut ang) = (Vector::ZERO, Vector::ZERO);
+        for e in &self.entries {
+            let rb = &self.bodies[e.handle];
+            if !rb.is_dynamic() {
+                continue;
+            }
+            let mp = &rb.mass_properties().local_mprops;
+            let m = mp.mass();
+            let (v, w) = (rb.linvel(), rb.angvel());
+            let iw = world_inertia(mp, *rb.rotation(), false) * w;
+            t.mass += m;
+            lin += v * m;
+            ang += (rb.center_of_mass() - p).cross(v * m) + iw;
+            t.kinetic_translational += 0.5 * m * v.length_squared();
+            t.kinetic_rotational += 0.5 * w.dot(iw);
+        }
+        t.linear_momentum = to_na(lin);
+        t.angular_momentum = to_na(ang);
+        t
+    }
+
+    /// Mass-weighted centre of the dynamic bodies, m.
+    pub fn center_of_mass(&self) -> Point3<f64> {
+        let (mut m, mut x) = (0.0, Vector::ZERO);
+        for e in &self.entries {
+            let rb = &self.bodies[e.handle];
+            if rb.is_dynamic() {
+                m += rb.mass();
+                x += rb.center_of_mass() * rb.mass();
+            }
+        }
+        Point3::from(to_na(if m > 0.0 { x / m } else { x }))
+    }
+}
+
+fn unknown(name: String, body: BodyId) -> RigidError {
+    RigidError::UnknownBody { name, body }
+}
+
+/// |linear impulse| / dt and |angular impulse| / dt.
+fn reaction(imp: &[f64; 6], dt: f64) -> (f64, f64) {
+    let n = |a: &[f64]| a.iter().map(|x| x * x).sum::<f64>().sqrt() / dt;
+    (n(&imp[..3]), n(&imp[3..]))
+}
+
+/// World inertia tensor (or its inverse) of a body at rotation `q`.
+fn world_inertia(mp: &MassProperties, q: Rotation, inverse: bool) -> rapier3d_f64::math::Matrix {
+    let r = rapier3d_f64::math::Matrix::from_quat(q * mp.principal_inertia_local_frame);
+    let d = if inverse {
+        mp.inv_principal_inertia
+    } else {
+        mp.principal_inertia()
+    };
+    r * rapier3d_f64::math::Matrix::from_diagonal(d) * r.transpose()
+}
