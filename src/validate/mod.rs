@@ -50,6 +50,9 @@ pub enum ValidateError {
     /// An exact solution could not be computed.
     #[error(transparent)]
     Exact(#[from] exact::ExactError),
+    /// A rigid-world case could not be set up or ran into an event it must not have.
+    #[error("rigid case: {0}")]
+    Rigid(String),
     /// Unknown case name.
     #[error("unknown validation case `{0}`; known cases: {1}")]
     UnknownCase(String, String),

@@ -2,6 +2,7 @@
 
 mod flyer_plate;
 mod noh;
+pub mod rigid;
 mod sedov;
 mod sod;
 
@@ -30,6 +31,11 @@ pub fn all() -> Vec<Case> {
             name: "flyer_plate",
             about: "1D symmetric plate impacts (Al 2024 at 1 and 6.7 km/s, Ta at 1 km/s) against Rankine-Hugoniot",
             run: flyer_plate::run,
+        },
+        Case {
+            name: "rigid",
+            about: "rigid world: generic satellite tumbling conserves P and L; fixed joint breaks at its threshold",
+            run: rigid::run,
         },
     ]
 }
