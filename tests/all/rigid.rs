@@ -1,0 +1,193 @@
+//! The rigid world and the satellite loader: conservation while tumbling, joint breakup at the
+//! threshold, the generic satellite's inertias against the shape formulas, bad URDFs.
+
+use breakup::material::MaterialLibrary;
+use breakup::rigid::satellite::{load, load_generic, GENERIC_OPTIONS};
+use breakup::rigid::shape_inertia::Solid;
+use breakup::rigid::{
+    Gyroscopic, LinkShape, Placement, RigidOptions, RigidWorld, SatelliteError, SatelliteOptions,
+};
+use breakup::validate::cases::rigid::{pull, tumble, MOMENTUM_TOLERANCE, THRESHOLD};
+use nalgebra::{Matrix3, Vector3};
+use std::path::Path;
+
+fn fixture(p: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(p)
+}
+
+#[test]
+fn tumbling_satellite_conserves_momentum() {
+    // One body: the momentum-conserving rotation update holds L to round-off; rapier's own
+    // gyroscopic term drifts.
+    let (dp, dl, de, n, _) = tumble(2.0, 1e-3, true, RigidOptions::default()).unwrap();
+    println!("one body, momentum-conserving: dP {dp:.3e} dL {dl:.3e} dE {de:.3e} ({n} steps)");
+    assert!(dp <= MOMENTUM_TOLERANCE && dl <= MOMENTUM_TOLERANCE);
+    let rapier = RigidOptions {
+        gyroscopic: Gyroscopic::Rapier,
+        ..Default::default()
+    };
+    let (_, dl_rapier, _, _, _) = tumble(2.0, 1e-3, true, rapier).unwrap();
+    println!("one body, rapier gyroscopic term: dL {dl_rapier:.3e}");
+    // Jointed links: P to round-off, L to what rapier's joints allow (see the case doc).
+    let (dp, dl, de, _, _) = tumble(2.0, 1e-3, false, RigidOptions::default()).unwrap();
+    println!("12 links on fixed joints: dP {dp:.3e} dL {dl:.3e} dE {de:.3e}");
+    assert!(dp <= MOMENTUM_TOLERANCE);
+    assert!(dl <= breakup::validate::cases::rigid::JOINTED_L_TOLERANCE);
+}
+
+#[test]
+fn joint_breaks_at_its_threshold_and_holds_below() {
+    let (k, load, force) = pull(|k| 900.0 + k as f64, 400, 1e-3).expect("the joint must break");
+    println!("ramp: broke at step {k}, load {load} N, reaction {force} N, threshold {THRESHOLD} N");
+    assert!(force > THRESHOLD && force - THRESHOLD <= 1.0 + 1e-6);
+    assert!(
+        (force - load).abs() <= 1e-6 * load,
+        "reaction = applied load"
+    );
+    assert!(pull(|_| 0.99 * THRESHOLD, 1000, 1e-3).is_none());
+    assert!(
+        pull(|_| 1.01 * THRESHOLD, 1, 1e-3).is_some(),
+        "breaks in the first step"
+    );
+}
+
+#[test]
+fn generic_satellite_inertias_match_shape_formulas() {
+    let mut world = RigidWorld::new(RigidOptions::default());
+    let sat = load_generic(&Placement::default(), 1, &mut world).unwrap();
+    let lib = MaterialLibrary::builtin().unwrap();
+    let opts = SatelliteOptions::from_toml_str(GENERIC_OPTIONS, "generic_satellite.toml").unwrap();
+    println!("{} links, {:.3} kg", sat.links.len(), sat.mass());
+    for l in &sat.links {
+        let rho = lib.require(&l.material).unwrap().rho0;
+        let (shape, pose) = &l.shapes[0];
+        let solid = match *shape {
+            LinkShape::Box(d) => Solid::Box(d),
+            LinkShape::Cylinder { radius, length } => Solid::Cylinder { radius, length },
+            LinkShape::Sphere(r) => Solid::Sphere(r),
+            _ => panic!("the generic satellite has only primitives"),
+        };
+        let expected = match l.wall_thickness {
+            Some(t) => {
+                let fill = l
+                    .fill
+                    .as_ref()
+                    .map_or(0.0, |f| lib.require(f).unwrap().rho0);
+                let mi = solid.shell(t, rho, fill).unwrap();
+                assert!((mi.mass - l.mass).abs() < 1e-6 * l.mass, "{}: mass", l.name);
+                mi
+            }
+            None => solid.uniform(l.mass),
+        };
+        let r = pose.rotation.to_rotation_matrix();
+        let i = r.matrix()
+            * Matrix3::from_diagonal(&Vector3::from(expected.moments))
+            * r.matrix().transpose();
+        let err = (i - l.inertia).abs().max() / l.inertia.abs().max();
+        println!(
+            "  {:<15} {:>8.4} kg {:<10} I diag {:?} rel err {err:.1e}",
+            l.name,
+            l.mass,
+            l.material,
+            l.inertia.diagonal().as_slice()
+        );
+        assert!(err < 1e-8, "{}: inertia {:?} vs {:?}", l.name, l.inertia, i);
+        assert!(pose.translation.vector.norm() < 1e-12 && l.local_com.coords.norm() < 1e-12);
+    }
+    for o in opts.link_overrides.values() {
+        if let Some(f) = &o.fill {
+            lib.require(f).unwrap();
+        }
+    }
+    assert!(sat.link("tank").unwrap().fill.as_deref() == Some("water"));
+}
+
+#[test]
+fn mesh_links_and_revolute_joints_load() {
+    let mut world = RigidWorld::new(RigidOptions::default());
+    let path = fixture("urdf/mesh_and_revolute.urdf");
+    let sat = load(
+        &path,
+        &SatelliteOptions::default(),
+        &Placement::default(),
+        1,
+        &mut world,
+    )
+    .unwrap();
+    let dish = sat.link("dish").unwrap();
+    assert!(matches!(&dish.shapes[0].0, LinkShape::Mesh { vertices, .. } if vertices.len() == 8));
+    assert!(world.body(dish.body).unwrap().mass() == 0.5);
+    world.step(1e-3);
+}
+
+#[test]
+fn two_d_world_keeps_bodies_in_plane() {
+    let mut world = RigidWorld::new(RigidOptions {
+        two_d: true,
+        ..Default::default()
+    });
+    let placement = Placement {
+        linvel: Vector3::new(1.0, 0.0, 0.3),
+        angvel: Vector3::new(0.2, 0.0, 0.5),
+        ..Default::default()
+    };
+    let sat = load_generic(&placement, 1, &mut world).unwrap();
+    let bus = sat.link("bus").unwrap().body;
+    let z0 = world.pose(bus).unwrap().translation.z;
+    for _ in 0..100 {
+        world.step(1e-3);
+    }
+    let (v, w) = world.velocity(bus).unwrap();
+    let z1 = world.pose(bus).unwrap().translation.z;
+    println!("2D: z drift {:.3e} m, v {v:?}, w {w:?}", z1 - z0);
+    assert!((z1 - z0).abs() < 1e-12 && w.x.abs() < 1e-12 && w.y.abs() < 1e-12);
+}
+
+#[test]
+fn bad_urdfs_give_clear_errors() {
+    let cases: &[(&str, &str)] = &[
+        ("unknown_link.urdf", "unknown child link `ghost`"),
+        ("missing_mesh.urdf", "no_such_dish.obj"),
+        ("zero_mass.urdf", "mass 0 kg is not positive"),
+        ("not_positive_definite.urdf", "not positive definite"),
+        ("triangle_inequality.urdf", "triangle inequality"),
+        ("malformed.urdf", "not a valid URDF"),
+        ("no_material.urdf", "no breakup material"),
+        ("negative_box.urdf", "box size"),
+        ("two_parents.urdf", "child of two joints"),
+        ("floating_joint.urdf", "not supported"),
+    ];
+    for (file, expected) in cases {
+        let mut world = RigidWorld::new(RigidOptions::default());
+        let path = fixture(&format!("bad_urdf/{file}"));
+        let err: SatelliteError = load(
+            &path,
+            &SatelliteOptions::default(),
+            &Placement::default(),
+            1,
+            &mut world,
+        )
+        .expect_err(file);
+        let msg = err.to_string();
+        println!("{file}: {msg}");
+        assert!(msg.contains(expected), "{file}: `{msg}` lacks `{expected}`");
+        assert!(msg.contains(file), "{file}: `{msg}` does not name the file");
+    }
+    let bad = SatelliteOptions::from_toml_str(
+        "[link_overrides.nope]\nwall_thickness = 0.001\n",
+        "x.toml",
+    )
+    .unwrap();
+    let mut world = RigidWorld::new(RigidOptions::default());
+    let err = load(
+        &fixture("urdf/mesh_and_revolute.urdf"),
+        &bad,
+        &Placement::default(),
+        1,
+        &mut world,
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("unknown link `nope`"), "{err}");
+}
