@@ -1,36 +1,43 @@
 //! # breakup
 //!
-//! Satellite breakup under hypervelocity impact. This crate is the SPH half of the design in
-//! `../shared/DESIGN.md`, as built so far (the rigid world, freeze/wake coupling, strength and
-//! sweeps are later issues and do not exist yet):
+//! Satellite breakup under hypervelocity impact, after `../shared/DESIGN.md`. As built: the SPH
+//! solver for fluids and solids, decks, outputs, debris reports and verification; the rigid
+//! world and the URDF satellite exist but are not yet coupled to SPH (no wake or freeze).
 //!
 //! ```text
-//! decks/*.toml ──> deck::load ──> deck::Scene ──> sim::Simulation<D> ──step──> driver ──> io (snapshots.h5, summary.json)
-//!                   (units, schema,   (materials,     (sph: particles, kernel,
-//!                    DeckError)        lattices)        neighbours, equations, dt, KDK)
+//! decks/*.toml ──> deck::load ──> deck::Scene ──> sim::Simulation<D> ──step──> driver ──> io (snapshots.h5 + .xdmf, checkpoint.h5,
+//!                   (units, schema,   (materials,     (sph: particles, kernel,              series.csv, summary.json, frames/*.png)
+//!                    DeckError)        lattices)        neighbours, equations, stress, dt, KDK)
 //! snapshots.h5 ──> analysis::report (coupling::fragments → catalogue → distributions + sbm) ──> report.json, debris.csv, plots/
+//! satellites/*.urdf ──> rigid::satellite ──> rigid::RigidWorld (rapier3d-f64)
 //! ```
 //!
 //! - [`units`]: "7 km/s", "0.5 cm", "20 us" → SI `f64`, dimension-checked.
-//! - [`material`]: `Material` = density + EOS; EOS models Mie–Grüneisen
-//!   ([`material::eos::mie_gruneisen`]), ideal gas, stiffened gas / Tait, Tillotson; the built-in
-//!   library `data/materials.toml` with a source on every entry.
+//! - [`material`]: `Material` = density + EOS + optional strength; EOS models Mie–Grüneisen
+//!   ([`material::eos::mie_gruneisen`]), ideal gas, stiffened gas / Tait, Tillotson; strength
+//!   models elastic, elastic–plastic (von Mises, linear hardening) and Johnson–Cook
+//!   ([`material::strength`]); the built-in library `data/materials.toml`, a source on every entry.
 //! - [`deck`]: the TOML schema (`decks/reference.toml` documents every key), errors naming file
 //!   and key path, shapes and particle lattices.
-//! - [`sph`]: `Particles<D>` (structure of arrays), kernels with support 2h, the cell list
-//!   (particles sorted by cell, CSR neighbour lists), equations (6)–(8) of the MAGI paper with
-//!   continuity and variable h, Monaghan–Gingold viscosity, the time-step vote, the KDK
-//!   integrator. Const generic dimension `D` ∈ {1, 2, 3}.
-//! - [`sim`]: `Simulation<D>`, the step as named stages; only what the deck needs runs (no
-//!   summation pass with continuity density, no viscosity terms with α = β = 0, no h update with
-//!   constant h).
-//! - [`driver`]: a run from deck to outputs; [`io`]: atomic writes, HDF5 snapshots (pure Rust),
-//!   their XDMF index for ParaView, `series.csv`, PNG frames (`breakup plot`), progress.
-//!   each holding the `fragment` id of every particle.
+//! - [`sph`]: `Particles<D>` (structure of arrays; strength fields only when a material has
+//!   strength), kernels with support 2h, the cell list (particles sorted by cell, CSR neighbour
+//!   lists), equations (6)–(8) of the MAGI paper with continuity and variable h, Monaghan–Gingold
+//!   viscosity, the deviatoric stress with the Jaumann rate and radial return ([`sph::stress`]),
+//!   the solid pair loops with corrected velocity gradient and artificial stress
+//!   ([`sph::solid`]), the time-step vote, the KDK integrator. Const generic dimension D ∈ {1,2,3}.
+//! - [`sim`]: `Simulation<D>`, the step as named stages; only what the scene needs runs (no
+//!   strength pass without a solid, no summation pass with continuity density, no viscosity
+//!   terms with α = β = 0, no h update with constant h); its scalar state for checkpoints.
+//! - [`driver`]: a run from deck to outputs, checkpoints every output / wall interval, restart,
+//!   SIGINT/SIGTERM; [`io`]: atomic writes, HDF5 snapshots (pure Rust) and checkpoints, the XDMF
+//!   index for ParaView, `series.csv`, PNG frames (`breakup plot`), progress.
 //! - [`coupling`]: fragments by friends-of-friends on the cell list (for the reports now, for
 //!   the freeze rule later).
 //! - [`analysis`]: the debris report of a run (fragment catalogue, N(>Lc), N(>m), Δv, A/m and
 //!   angle distributions, PNG plots) and the NASA Standard Breakup Model on its own.
+//! - [`rigid`]: the rapier world (bodies, colliders, breakable joints, momentum totals, 2D
+//!   prisms) and the URDF satellite loader; `satellites/generic_satellite.urdf` is the paper's
+//!   Figure 1 satellite.
 //! - [`validate`]: exact solutions (Riemann, Noh, Sedov, Hugoniot) and the cases of
 //!   `breakup validate`; [`cli`]: the command line.
 //!
@@ -47,6 +54,7 @@ pub mod deck;
 pub mod driver;
 pub mod io;
 pub mod material;
+pub mod rigid;
 pub mod sim;
 pub mod sph;
 pub mod units;

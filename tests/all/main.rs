@@ -4,6 +4,7 @@ mod decks;
 mod hdf5_readback;
 mod neighbors;
 mod restart;
+mod rigid;
 mod runs;
 mod validation;
 mod xdmf;

@@ -4,6 +4,7 @@ mod elastic_plastic_piston;
 mod flyer_plate;
 mod noh;
 mod oscillating_plate;
+pub mod rigid;
 mod rubber_rings;
 mod sedov;
 mod sod;
@@ -54,6 +55,11 @@ pub fn all() -> Vec<Case> {
             name: "taylor_bar",
             about: "3D copper Taylor bar at 227 m/s: final length against the bilinear-copper reference",
             run: taylor_bar::run,
+        },
+        Case {
+            name: "rigid",
+            about: "rigid world: generic satellite tumbling conserves P and L; fixed joint breaks at its threshold",
+            run: rigid::run,
         },
     ]
 }

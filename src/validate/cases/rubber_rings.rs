@@ -87,7 +87,12 @@ pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
             wall_s: wall,
         };
         rows.push(rb.row("isolated_particles", lonely as f64, 0.0, lonely == 0));
-        rows.push(rb.row("pieces_per_ring_max", p0.max(p1) as f64, f64::INFINITY, true));
+        rows.push(rb.row(
+            "pieces_per_ring_max",
+            p0.max(p1) as f64,
+            f64::INFINITY,
+            true,
+        ));
         rows.push(rb.row("left_ring_vx_after_bounce_m_s", vx, 0.0, vx < 0.0));
         rows.push(rb.row("closest_approach_over_2h", closest, 1.0, closest > 1.0));
         rows.push(rb.row(
