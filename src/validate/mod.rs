@@ -114,6 +114,15 @@ pub fn factors(level: Level) -> &'static [f64] {
     }
 }
 
+/// Like [`factors`], but the quick level keeps only the coarsest resolution: for the 2D and 3D
+/// solid cases whose middle resolution costs minutes.
+pub fn coarse_only(level: Level) -> &'static [f64] {
+    match level {
+        Level::Full => &[4.0, 2.0, 1.0],
+        Level::Quick => &[4.0],
+    }
+}
+
 /// Builds the scene of an embedded case deck with every body's spacing multiplied by `factor`.
 pub fn scene_at(file: &str, text: &str, factor: f64) -> Result<Scene, DeckError> {
     scene_with(file, text, factor, &[])

@@ -8,3 +8,4 @@ mod rigid;
 mod runs;
 mod validation;
 mod xdmf;
+mod stability;

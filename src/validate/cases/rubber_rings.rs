@@ -11,7 +11,7 @@
 use super::RowBuilder;
 use crate::coupling::{find_fragments, FragmentOptions};
 use crate::sim::Simulation;
-use crate::validate::{advance, factors, scene_with, simulation, Level, Row, ValidateError};
+use crate::validate::{advance, coarse_only, scene_with, simulation, Level, Row, ValidateError};
 
 const DECK: &str = include_str!("../../../validation/rubber_rings/deck.toml");
 const FILE: &str = "validation/rubber_rings/deck.toml";
@@ -72,7 +72,7 @@ fn rings(sim: &Simulation<2>) -> (usize, usize, f64, f64, usize) {
 pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
     let t_end = 4e-4;
     let mut rows = Vec::new();
-    let fs = factors(level);
+    let fs = coarse_only(level);
     for &f in fs {
         let scene = scene_with(FILE, DECK, f, &[])?;
         let mut sim = simulation::<2>(&scene)?;

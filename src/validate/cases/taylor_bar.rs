@@ -7,7 +7,7 @@
 //! rod measures exactly L0. Tolerance 3 % at the finest resolution (coarser rows report).
 
 use super::RowBuilder;
-use crate::validate::{advance, factors, scene_at, simulation, Level, Row, ValidateError};
+use crate::validate::{advance, coarse_only, scene_at, simulation, Level, Row, ValidateError};
 
 const DECK: &str = include_str!("../../../validation/taylor_bar/deck.toml");
 const FILE: &str = "validation/taylor_bar/deck.toml";
@@ -18,7 +18,7 @@ pub const LENGTH_TOLERANCE: f64 = 0.03;
 
 pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
     let mut rows = Vec::new();
-    let fs = factors(level);
+    let fs = coarse_only(level);
     for (k, &f) in fs.iter().enumerate() {
         let scene = scene_at(FILE, DECK, f)?;
         let dx = scene.deck.bodies[0].spacing;

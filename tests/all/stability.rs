@@ -1,0 +1,79 @@
+//! Stability sweep of the integrator with strength: an aluminium plate struck by a steel disk in
+//! 2D over 0.5–10 km/s and three resolutions, for a short time. Every run must end without a
+//! non-physical state (NaN, ρ ≤ 0: the solver stops with `SimError::NonPhysical`) and without a
+//! time-step collapse (dt below 1e-4 of its first value: `SimError::TimestepCollapse`); each
+//! run's energy error is printed. The default test runs a reduced sweep; the full one is ignored
+//! (`cargo test --release -- --ignored stability`).
+use breakup::driver::{run_scene, RunOptions};
+use std::path::Path;
+
+fn deck(speed_kms: f64, spacing_mm: f64) -> String {
+    format!(
+        r#"
+[simulation]
+dimension = 2
+end_time = "1.5 us"
+
+[sph]
+h_over_dx = 1.3
+density = "continuity"
+artificial_stress = {{ epsilon = 0.3, n = 4 }}
+
+[materials.al]
+base = "al6061_t6"
+strength = {{ model = "elastic_plastic" }}
+
+[materials.steel]
+base = "steel_4340"
+strength = {{ model = "elastic_plastic" }}
+
+[[bodies]]
+material = "steel"
+spacing = "{spacing_mm} mm"
+shape = {{ type = "disk", center = [0, "1.6 mm"], radius = "1.5 mm" }}
+velocity = {{ speed = "{speed_kms} km/s", direction = "-90 deg" }}
+
+[[bodies]]
+material = "al"
+spacing = "{spacing_mm} mm"
+shape = {{ type = "box", min = ["-1 cm", "-2 mm"], max = ["1 cm", 0] }}
+"#
+    )
+}
+
+fn sweep(speeds: &[f64], spacings: &[f64]) {
+    let mut failures = Vec::new();
+    for &dx in spacings {
+        for &v in speeds {
+            let path = Path::new("stability.toml");
+            let value = breakup::deck::parse_value(path, &deck(v, dx)).unwrap();
+            let d = breakup::deck::from_value(path, value).unwrap();
+            let scene = breakup::deck::build_scene(path, d).unwrap();
+            match run_scene::<2>(&scene, &RunOptions::default()) {
+                Ok((s, _)) => println!(
+                    "v = {v:>4} km/s, dx = {dx} mm: {} particles, {} steps, energy error {:+.3e}, dt_min {:.3e} s",
+                    s.particles,
+                    s.steps,
+                    s.energy_rel_error,
+                    s.dt_min.map_or(f64::NAN, |m| m.dt_s)
+                ),
+                Err(e) => {
+                    println!("v = {v} km/s, dx = {dx} mm: FAILED: {e}");
+                    failures.push(format!("{v} km/s, {dx} mm: {e}"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn stability_sweep_reduced() {
+    sweep(&[0.5, 3.0, 10.0], &[0.25]);
+}
+
+#[test]
+#[ignore]
+fn stability_sweep_full() {
+    sweep(&[0.5, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0], &[0.25, 0.18, 0.125]);
+}
