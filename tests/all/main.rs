@@ -6,6 +6,6 @@ mod neighbors;
 mod restart;
 mod rigid;
 mod runs;
+mod stability;
 mod validation;
 mod xdmf;
-mod stability;

@@ -108,7 +108,11 @@ pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
             sim: &sim,
             wall_s: wall,
         };
-        let tol = if finest { PERIOD_TOLERANCE } else { f64::INFINITY };
+        let tol = if finest {
+            PERIOD_TOLERANCE
+        } else {
+            f64::INFINITY
+        };
         rows.push(rb.row("period_rel_err", err, tol, err <= tol));
         rows.push(rb.row("period_s", measured, f64::INFINITY, measured.is_finite()));
         rows.push(rb.row(
