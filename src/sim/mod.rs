@@ -258,20 +258,14 @@ impl<const D: usize> Simulation<D> {
             Some(mut st) => {
                 let p = &mut self.particles;
                 stress::add_shear_to_sound_speed(&mut p.c, &p.rho, &p.material, &self.strength);
-                solid::velocity_gradient::<D, K>(
-                    p,
-                    &mut st,
-                    &self.neighbors,
-                    self.options.solid.corrected_gradient,
-                );
-                stress::update_stress_rates(&mut st, &p.material, &self.strength);
                 solid::solid_forces::<D, K>(
                     p,
-                    &st,
+                    &mut st,
                     &self.neighbors,
                     &self.options.forces,
                     &self.options.solid,
                 );
+                stress::update_stress_rates(&mut st, &p.material, &self.strength);
                 p.stress = Some(st);
             }
         }

@@ -65,43 +65,6 @@ fn sigma<const D: usize>(p: f64, s: &Matrix<D>) -> Matrix<D> {
     s - Matrix::<D>::identity() * p
 }
 
-/// L_i for every particle (strength particles use it; fluids get it for free in this loop).
-pub fn velocity_gradient<const D: usize, K: KernelShape>(
-    p: &Particles<D>,
-    st: &mut StressFields<D>,
-    nl: &NeighborList,
-    corrected: bool,
-) {
-    let (x, v, m, rho, h) = (&p.x, &p.v, &p.m, &p.rho, &p.h);
-    st.grad_v.par_iter_mut().enumerate().for_each(|(i, gv)| {
-        let mut a = Matrix::<D>::zeros();
-        let mut b = Matrix::<D>::zeros();
-        for &j in nl.of(i) {
-            let j = j as usize;
-            let dx = x[i] - x[j];
-            let r2 = dx.norm_squared();
-            if r2 == 0.0 {
-                continue;
-            }
-            let r = r2.sqrt();
-            let grad = dx * (K::dw_dr(r, 0.5 * (h[i] + h[j]), D) / r);
-            let vol = m[j] / rho[j];
-            a += (v[j] - v[i]) * grad.transpose() * vol;
-            if corrected {
-                b += (-dx) * grad.transpose() * vol;
-            }
-        }
-        *gv = if corrected {
-            match b.try_inverse() {
-                Some(bi) if bi.iter().all(|c| c.is_finite()) => a * bi,
-                _ => a,
-            }
-        } else {
-            a
-        };
-    });
-}
-
 /// R_i of the artificial stress for every particle.
 fn artificial_stress_tensors<const D: usize>(
     p: &Particles<D>,
@@ -168,13 +131,16 @@ struct Sums<const D: usize> {
     drho: f64,
     mu_max: f64,
     vrel_max: f64,
+    grad_v: Matrix<D>,
 }
 
 /// Momentum, energy and continuity with the full stress; fills the same derivative fields as
-/// [`super::equations::forces`]. Fixed particles receive no derivatives.
+/// [`super::equations::forces`], and the velocity gradient `st.grad_v` (module doc) in the same
+/// neighbour pass: the forces use the stress predicted at the end of the step, the gradient feeds
+/// the next stress rate. Fixed particles receive no acceleration.
 pub fn solid_forces<const D: usize, K: KernelShape>(
     p: &mut Particles<D>,
-    st: &StressFields<D>,
+    st: &mut StressFields<D>,
     nl: &NeighborList,
     opt: &ForceOptions,
     solid: &SolidOptions,
@@ -185,7 +151,10 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
     let art = solid
         .artificial_stress
         .map(|a| (a, artificial_stress_tensors(p, st, a.epsilon)));
+    let corrected = solid.corrected_gradient;
+    let st_ro: &StressFields<D> = st;
     let sums: Vec<Sums<D>> = {
+        let st = st_ro;
         let (x, v, m, rho, pr, c, h) = (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
         let sig: Vec<Matrix<D>> = (0..n)
             .into_par_iter()
@@ -200,9 +169,11 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
                     drho: 0.0,
                     mu_max: 0.0,
                     vrel_max: 0.0,
+                    grad_v: Matrix::<D>::zeros(),
                 };
                 let (xi, vi, hi, ci, rhoi) = (x[i], v[i], h[i], c[i], rho[i]);
                 let sig_i = sig[i];
+                let mut gb = Matrix::<D>::zeros();
                 for &j in nl.of(i) {
                     let j = j as usize;
                     let dx = xi - x[j];
@@ -244,8 +215,20 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
                     s.de -= mj * dv.dot(&((sig_i + sym * 0.5) * grad));
                     s.drho += mj * dv.dot(&grad);
                     s.vrel_max = s.vrel_max.max(dv.norm_squared());
+                    let vol = mj / rho[j];
+                    s.grad_v -= dv * grad.transpose() * vol;
+                    if corrected {
+                        gb -= dx * grad.transpose() * vol;
+                    }
                 }
                 s.vrel_max = s.vrel_max.sqrt();
+                if corrected {
+                    if let Some(bi) = gb.try_inverse() {
+                        if bi.iter().all(|c| c.is_finite()) {
+                            s.grad_v *= bi;
+                        }
+                    }
+                }
                 s
             })
             .collect()
@@ -260,6 +243,7 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
         p.drhodt[i] = s.drho;
         p.mu_max[i] = s.mu_max;
         p.vrel_max[i] = s.vrel_max;
+        st.grad_v[i] = s.grad_v;
         p.dhdt[i] = if opt.variable_h && opt.integrate_h && !p.fixed[i] {
             -p.h[i] / (dim * p.rho[i]) * s.drho
         } else {
