@@ -121,6 +121,14 @@ pub struct RunSummary {
     pub interrupted: bool,
     /// The checkpoint this run continued from, if any.
     pub restarted_from: Option<String>,
+    /// Strength model of each material that has one (`elastic_plastic`, `johnson_cook`, `elastic`).
+    pub strength: BTreeMap<String, String>,
+    /// Damage model of each material that has one.
+    pub damage: BTreeMap<String, String>,
+    /// Artificial stress (ε, n), when on.
+    pub artificial_stress: Option<(f64, f64)>,
+    /// Kernel-gradient correction of the velocity gradient.
+    pub corrected_gradient: bool,
     /// Output directory, if outputs were written.
     pub out_dir: Option<String>,
 }
@@ -219,6 +227,9 @@ pub fn frame<const D: usize>(
         if want("plastic_strain") {
             out.push(("plastic_strain".into(), scalar(&st.eps_p)));
         }
+        if want("damage") {
+            out.push(("damage".into(), scalar(&st.damage)));
+        }
     }
     let pick = |v: &[f64]| order.iter().map(|&i| v[i]).collect::<Vec<f64>>();
     let x: Vec<_> = order.iter().map(|&i| p.x[i]).collect();
@@ -227,8 +238,15 @@ pub fn frame<const D: usize>(
         .map(|&i| rho0.get(p.material[i] as usize).copied().unwrap_or(0.0))
         .collect();
     let opt = crate::coupling::FragmentOptions::default();
-    let found =
-        crate::coupling::find_fragments(&x, &pick(&p.m), &pick(&p.rho), &mat_rho0, None, &opt);
+    let damage = p.stress.as_ref().map(|st| pick(&st.damage));
+    let found = crate::coupling::find_fragments(
+        &x,
+        &pick(&p.m),
+        &pick(&p.rho),
+        &mat_rho0,
+        damage.as_deref(),
+        &opt,
+    );
     if let Ok(f) = found {
         out.push(("fragment".into(), FieldData::U32(f.label)));
     }
@@ -537,6 +555,28 @@ pub fn run_scene<const D: usize>(
         error: error.as_ref().map(|e| e.to_string()),
         interrupted,
         restarted_from: opts.restart.as_ref().map(|p| p.display().to_string()),
+        strength: scene
+            .material_names
+            .iter()
+            .zip(&scene.materials)
+            .filter_map(|(n, m)| {
+                m.strength
+                    .as_ref()
+                    .map(|s| (n.clone(), strength_name(s).to_string()))
+            })
+            .collect(),
+        damage: scene
+            .material_names
+            .iter()
+            .zip(&scene.materials)
+            .filter_map(|(n, m)| {
+                m.damage
+                    .as_ref()
+                    .map(|_| (n.clone(), "johnson_cook".to_string()))
+            })
+            .collect(),
+        artificial_stress: scene.deck.sph.artificial_stress.map(|a| (a.epsilon, a.n)),
+        corrected_gradient: scene.deck.sph.corrected_gradient,
         out_dir: writer.as_ref().map(|_| out_dir.display().to_string()),
     };
     if writer.is_some() {
@@ -567,6 +607,15 @@ pub fn run_scene<const D: usize>(
     match error {
         Some(e) => Err(e.into()),
         None => Ok((summary, sim)),
+    }
+}
+
+fn strength_name(s: &crate::material::strength::Strength) -> &'static str {
+    use crate::material::strength::Strength;
+    match s {
+        Strength::ElasticPlastic(_) => "elastic_plastic",
+        Strength::JohnsonCook(_) => "johnson_cook",
+        Strength::Elastic(_) => "elastic",
     }
 }
 

@@ -31,6 +31,7 @@ pub const FIELDS: &[&str] = &[
     "deviatoric_stress",
     "deviatoric_stress_zz",
     "plastic_strain",
+    "damage",
 ];
 
 /// A deck checked against everything that does not need the particles built.
@@ -213,6 +214,13 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
             st.resolve(m).map_err(|e| DeckError::Invalid {
                 file: file.to_path_buf(),
                 key: format!("materials.{}.strength", material_names[k]),
+                message: e.to_string(),
+            })?;
+        }
+        if let Some(d) = &m.damage {
+            d.resolve(m).map_err(|e| DeckError::Invalid {
+                file: file.to_path_buf(),
+                key: format!("materials.{}.damage", material_names[k]),
                 message: e.to_string(),
             })?;
         }

@@ -100,6 +100,7 @@ pub fn write_checkpoint<const D: usize>(
         f.push(("eps_p".into(), s(&st.eps_p)));
         f.push(("eps_dot".into(), s(&st.eps_dot)));
         f.push(("spacing".into(), s(&st.spacing)));
+        f.push(("damage".into(), s(&st.damage)));
     }
     let v = &state.next_vote;
     let crit = Criterion::ALL
@@ -240,6 +241,7 @@ pub fn read_checkpoint<const D: usize>(path: &Path) -> Result<Checkpoint<D>, IoE
             eps_dot: sc("eps_dot")?,
             grad_v: mats("grad_v")?,
             spacing: sc("spacing")?,
+            damage: sc("damage")?,
         })
     } else {
         None

@@ -9,6 +9,7 @@
 //! Decks take a library entry and override single parameters with
 //! [`Material::with_overrides`], e.g. `[materials.al] base = "al2024", yield_stress = "300 MPa"`.
 
+pub mod damage;
 pub mod eos;
 mod library;
 pub mod strength;
@@ -129,6 +130,9 @@ pub struct Material {
     /// without solids runs no strength code.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub strength: Option<strength::Strength>,
+    /// Damage model (`damage = { model = "johnson_cook", … }`); none by default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damage: Option<damage::Damage>,
     /// Where every number came from.
     pub source: String,
     /// Caveats: unverified, gap, proxy (absent when every number is verified).

@@ -146,6 +146,8 @@ pub struct Simulation<const D: usize> {
     strength: Vec<Option<StrengthParams>>,
     /// Work done on fixed particles so far, J (trapezoidal in time).
     pub boundary_work: f64,
+    /// Damage constants per material (empty when no material has a damage model).
+    damage: Vec<Option<crate::material::damage::JohnsonCookDamage>>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -166,6 +168,19 @@ impl<const D: usize> Simulation<D> {
                 None => None,
             };
             strength.push(s);
+        }
+        let mut damage = Vec::new();
+        for m in &materials {
+            damage.push(match &m.damage {
+                Some(d) => Some(d.resolve(m).map_err(|e| SimError::Material {
+                    material: m.name.clone(),
+                    message: e.to_string(),
+                })?),
+                None => None,
+            });
+        }
+        if damage.iter().all(Option::is_none) {
+            damage.clear();
         }
         if strength.iter().any(Option::is_some) {
             if particles.stress.is_none() {
@@ -197,6 +212,7 @@ impl<const D: usize> Simulation<D> {
             eta: Vec::new(),
             strength,
             boundary_work: 0.0,
+            damage,
         };
         if sim.adaptive_h() {
             let p = &sim.particles;
@@ -295,8 +311,20 @@ impl<const D: usize> Simulation<D> {
     fn plastic_return(&mut self, accumulate: bool) {
         let p = &mut self.particles;
         if let Some(st) = p.stress.as_mut() {
-            stress::plastic_return(st, &p.material, &p.e, &self.strength, accumulate);
+            let ctx = stress::ReturnCtx {
+                material: &p.material,
+                e: &p.e,
+                p: &p.p,
+                strength: &self.strength,
+                damage: &self.damage,
+            };
+            stress::plastic_return(st, &ctx, accumulate);
         }
+    }
+
+    /// True when a material has a damage model.
+    pub fn has_damage(&self) -> bool {
+        !self.damage.is_empty()
     }
 
     /// Strength constants per material (empty when the scene has no solid).

@@ -18,7 +18,7 @@ use super::equations::ForceOptions;
 use super::kernel::KernelShape;
 use super::neighbors::NeighborList;
 use super::particles::{Particles, Vector};
-use super::stress::{Matrix, StressFields};
+use super::stress::{effective_stress, Matrix, StressFields};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -59,12 +59,6 @@ pub struct SolidOptions {
     pub artificial_stress: Option<ArtificialStress>,
 }
 
-/// The full stress σ = −p I + S of a particle (S zero for fluids).
-#[inline]
-fn sigma<const D: usize>(p: f64, s: &Matrix<D>) -> Matrix<D> {
-    s - Matrix::<D>::identity() * p
-}
-
 /// R_i of the artificial stress for every particle.
 fn artificial_stress_tensors<const D: usize>(
     p: &Particles<D>,
@@ -74,7 +68,7 @@ fn artificial_stress_tensors<const D: usize>(
     (0..p.len())
         .into_par_iter()
         .map(|i| {
-            let sig = sigma(p.p[i], &st.s[i]);
+            let sig = effective_stress(p.p[i], &st.s[i], st.damage[i]);
             let (lam, q) = symmetric_eigen(sig);
             let mut r = Matrix::<D>::zeros();
             let rho2 = p.rho[i] * p.rho[i];
@@ -158,7 +152,7 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
         let (x, v, m, rho, pr, c, h) = (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
         let sig: Vec<Matrix<D>> = (0..n)
             .into_par_iter()
-            .map(|i| sigma(pr[i], &st.s[i]) / (rho[i] * rho[i]))
+            .map(|i| effective_stress(pr[i], &st.s[i], st.damage[i]) / (rho[i] * rho[i]))
             .collect();
         (0..n)
             .into_par_iter()

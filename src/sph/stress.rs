@@ -11,6 +11,7 @@
 //! Ω = ½(L − Lᵀ), L_αβ = ∂v_α/∂x_β.
 
 use super::particles::apply;
+use crate::material::damage::JohnsonCookDamage;
 use crate::material::strength::StrengthParams;
 use nalgebra::SMatrix;
 use rayon::prelude::*;
@@ -35,6 +36,8 @@ pub struct StressFields<const D: usize> {
     pub grad_v: Vec<Matrix<D>>,
     /// Initial particle spacing Δp = (m/ρ0)^(1/D), m (artificial stress).
     pub spacing: Vec<f64>,
+    /// Damage D ∈ [0, 1] (zero without a damage model).
+    pub damage: Vec<f64>,
 }
 
 impl<const D: usize> StressFields<D> {
@@ -49,6 +52,7 @@ impl<const D: usize> StressFields<D> {
             eps_dot: vec![0.0; n],
             grad_v: vec![Matrix::<D>::zeros(); n],
             spacing,
+            damage: vec![0.0; n],
         }
     }
 
@@ -61,6 +65,7 @@ impl<const D: usize> StressFields<D> {
         apply(&mut self.eps_dot, perm);
         apply(&mut self.grad_v, perm);
         apply(&mut self.spacing, perm);
+        apply(&mut self.damage, perm);
     }
 }
 
@@ -131,33 +136,62 @@ pub fn update_stress_rates<const D: usize>(
         });
 }
 
+/// Per-material damage constants (`None` without a damage model), indexed by material.
+pub type DamageTable = [Option<JohnsonCookDamage>];
+
+/// What the radial return reads besides the stress fields.
+pub struct ReturnCtx<'a> {
+    /// Material index per particle.
+    pub material: &'a [u32],
+    /// Specific internal energy per particle, J/kg.
+    pub e: &'a [f64],
+    /// Pressure per particle, Pa (the triaxiality of the damage model).
+    pub p: &'a [f64],
+    /// Strength constants per material.
+    pub strength: &'a StrengthTable,
+    /// Damage constants per material (empty when no material has one).
+    pub damage: &'a DamageTable,
+}
+
 /// Radial return to the von Mises surface: where √(3 J2) > Y, S ← S Y/√(3 J2). With
-/// `accumulate`, the plastic strain grows by (√(3 J2) − Y)/(3G) (Wilkins 1964).
-pub fn plastic_return<const D: usize>(
-    st: &mut StressFields<D>,
-    material: &[u32],
-    e: &[f64],
-    table: &StrengthTable,
-    accumulate: bool,
-) {
+/// `accumulate`, the plastic strain grows by Δε_p = (√(3 J2) − Y)/(3G) (Wilkins 1964) and, with
+/// a Johnson–Cook damage model, D by Δε_p/ε_f (module doc of `material::damage`).
+pub fn plastic_return<const D: usize>(st: &mut StressFields<D>, ctx: &ReturnCtx, accumulate: bool) {
     let eps_dot = &st.eps_dot;
     st.s.par_iter_mut()
         .zip(st.eps_p.par_iter_mut())
+        .zip(st.damage.par_iter_mut())
         .enumerate()
-        .for_each(|(i, (s, eps_p))| {
-            let Some(sp) = &table[material[i] as usize] else {
+        .for_each(|(i, ((s, eps_p), dmg))| {
+            let mat = ctx.material[i] as usize;
+            let Some(sp) = &ctx.strength[mat] else {
                 return;
             };
-            let y = sp.yield_stress(*eps_p, eps_dot[i], e[i]);
+            let y = sp.yield_stress(*eps_p, eps_dot[i], ctx.e[i]);
             let seq = (3.0 * j2(s)).sqrt();
             if seq > y {
                 let f = if seq > 0.0 { y / seq } else { 0.0 };
                 *s *= f;
                 if accumulate {
-                    *eps_p += (seq - y) / (3.0 * sp.shear_modulus);
+                    let deps = (seq - y) / (3.0 * sp.shear_modulus);
+                    *eps_p += deps;
+                    if let Some(Some(jc)) = ctx.damage.get(mat) {
+                        let sigma_star = if seq > 0.0 { -ctx.p[i] / seq } else { 0.0 };
+                        let t_star = sp.homologous_temperature(ctx.e[i]).unwrap_or(0.0);
+                        let ef = jc.failure_strain(sigma_star, eps_dot[i], t_star);
+                        *dmg = (*dmg + deps / ef).min(1.0);
+                    }
                 }
             }
         });
+}
+
+/// The damaged stress of a particle: (1 − D) S and, in tension, (1 − D) p.
+#[inline]
+pub fn effective_stress<const D: usize>(p: f64, s: &Matrix<D>, damage: f64) -> Matrix<D> {
+    let keep = 1.0 - damage;
+    let p_eff = if p < 0.0 { keep * p } else { p };
+    s * keep - Matrix::<D>::identity() * p_eff
 }
 
 /// The longitudinal elastic wave speed √(c² + 4G/(3ρ)) replaces the bulk sound speed of

@@ -77,3 +77,37 @@ fn stability_sweep_reduced() {
 fn stability_sweep_full() {
     sweep(&[0.5, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0], &[0.25, 0.18, 0.125]);
 }
+
+#[test]
+fn johnson_cook_damage_grows_where_the_steel_yields_and_stays_bounded() {
+    let text = deck(3.0, 0.25)
+        .replace(
+            "[materials.steel]\nbase = \"steel_4340\"\nstrength = { model = \"elastic_plastic\" }",
+            "[materials.steel]\nbase = \"steel_4340\"\nstrength = { model = \"elastic_plastic\" }\n# ../shared/references/materials.toml [materials.steel_4340.johnson_cook_damage]\ndamage = { model = \"johnson_cook\", d1 = 0.05, d2 = 3.44, d3 = -2.12, d4 = 0.002, d5 = 0.61 }",
+        )
+        .replace("base = \"al6061_t6\"", "base = \"steel_4340\"");
+    assert!(text.contains("johnson_cook"));
+    let path = Path::new("damage.toml");
+    let value = breakup::deck::parse_value(path, &text).unwrap();
+    let d = breakup::deck::from_value(path, value).unwrap();
+    let scene = breakup::deck::build_scene(path, d).unwrap();
+    let (s, sim) = run_scene::<2>(&scene, &RunOptions::default()).unwrap();
+    let st = sim.particles.stress.as_ref().unwrap();
+    let (steel_max, plate_max) = (0..sim.particles.len()).fold((0.0f64, 0.0f64), |(a, b), i| {
+        if sim.particles.body[i] == 0 {
+            (a.max(st.damage[i]), b)
+        } else {
+            (a, b.max(st.damage[i]))
+        }
+    });
+    println!("max damage: projectile {steel_max:.3}, plate (no damage model) {plate_max:.3}; energy error {:.2e}", s.energy_rel_error);
+    assert!(steel_max > 0.0 && steel_max <= 1.0, "{steel_max}");
+    assert_eq!(
+        plate_max, 0.0,
+        "a material without a damage model never damages"
+    );
+    assert_eq!(
+        s.damage.get("steel").map(String::as_str),
+        Some("johnson_cook")
+    );
+}
