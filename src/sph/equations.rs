@@ -70,12 +70,30 @@ pub fn update_eos<const D: usize>(p: &mut Particles<D>, materials: &[Material]) 
 
 /// The per-particle sums of one force evaluation.
 #[derive(Clone, Copy)]
-struct Sums<const D: usize> {
-    a: Vector<D>,
-    de: f64,
-    drho: f64,
-    mu_max: f64,
-    vrel_max: f64,
+pub(crate) struct Sums<const D: usize> {
+    /// Acceleration.
+    pub a: Vector<D>,
+    /// de/dt.
+    pub de: f64,
+    /// dρ/dt.
+    pub drho: f64,
+    /// Largest |μ_ij|.
+    pub mu_max: f64,
+    /// Largest |v_ij|.
+    pub vrel_max: f64,
+}
+
+impl<const D: usize> Sums<D> {
+    /// All zero.
+    pub fn zero() -> Self {
+        Sums {
+            a: Vector::<D>::zeros(),
+            de: 0.0,
+            drho: 0.0,
+            mu_max: 0.0,
+            vrel_max: 0.0,
+        }
+    }
 }
 
 /// Momentum (7), energy (8), continuity and dh/dt, with Monaghan–Gingold viscosity.
@@ -137,20 +155,30 @@ pub fn forces<const D: usize, K: KernelShape>(
             })
             .collect()
     };
-    let dim = D as f64;
     for (i, s) in sums.into_iter().enumerate() {
-        // Fixed particles keep their state, but their de/dt is the work the rest of the matter
-        // does on them (the boundary-work term of the energy budget).
-        let moving = if p.fixed[i] { 0.0 } else { 1.0 };
-        p.dvdt[i] = s.a * moving;
-        p.dedt[i] = s.de;
-        p.drhodt[i] = s.drho;
-        p.mu_max[i] = s.mu_max;
-        p.vrel_max[i] = s.vrel_max;
-        p.dhdt[i] = if opt.variable_h && opt.integrate_h && !p.fixed[i] {
-            -p.h[i] / (dim * p.rho[i]) * s.drho
-        } else {
-            0.0
-        };
+        store(p, i, &s, opt);
     }
+}
+
+/// Stores one particle's pair sums as its derivatives (shared by the fluid and solid loops).
+/// Fixed particles keep their state, but their de/dt is the work the rest of the matter does on
+/// them (the boundary-work term of the energy budget) and their density still evolves.
+#[inline]
+pub(crate) fn store<const D: usize>(
+    p: &mut Particles<D>,
+    i: usize,
+    s: &Sums<D>,
+    opt: &ForceOptions,
+) {
+    let moving = if p.fixed[i] { 0.0 } else { 1.0 };
+    p.dvdt[i] = s.a * moving;
+    p.dedt[i] = s.de;
+    p.drhodt[i] = s.drho;
+    p.mu_max[i] = s.mu_max;
+    p.vrel_max[i] = s.vrel_max;
+    p.dhdt[i] = if opt.variable_h && opt.integrate_h && !p.fixed[i] {
+        -p.h[i] / (D as f64 * p.rho[i]) * s.drho
+    } else {
+        0.0
+    };
 }

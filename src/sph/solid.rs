@@ -120,11 +120,7 @@ pub fn symmetric_eigen<const D: usize>(mut a: Matrix<D>) -> (Vector<D>, Matrix<D
 }
 
 struct Sums<const D: usize> {
-    a: Vector<D>,
-    de: f64,
-    drho: f64,
-    mu_max: f64,
-    vrel_max: f64,
+    pair: super::equations::Sums<D>,
     grad_v: Matrix<D>,
 }
 
@@ -157,14 +153,8 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
         (0..n)
             .into_par_iter()
             .map(|i| {
-                let mut s = Sums {
-                    a: Vector::<D>::zeros(),
-                    de: 0.0,
-                    drho: 0.0,
-                    mu_max: 0.0,
-                    vrel_max: 0.0,
-                    grad_v: Matrix::<D>::zeros(),
-                };
+                let mut s = super::equations::Sums::<D>::zero();
+                let mut grad_v = Matrix::<D>::zeros();
                 let (xi, vi, hi, ci, rhoi) = (x[i], v[i], h[i], c[i], rho[i]);
                 let sig_i = sig[i];
                 let mut gb = Matrix::<D>::zeros();
@@ -210,7 +200,7 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
                     s.drho += mj * dv.dot(&grad);
                     s.vrel_max = s.vrel_max.max(dv.norm_squared());
                     let vol = mj / rho[j];
-                    s.grad_v -= dv * grad.transpose() * vol;
+                    grad_v -= dv * grad.transpose() * vol;
                     if corrected {
                         gb -= dx * grad.transpose() * vol;
                     }
@@ -219,29 +209,16 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
                 if corrected {
                     if let Some(bi) = gb.try_inverse() {
                         if bi.iter().all(|c| c.is_finite()) {
-                            s.grad_v *= bi;
+                            grad_v *= bi;
                         }
                     }
                 }
-                s
+                Sums { pair: s, grad_v }
             })
             .collect()
     };
-    let dim = D as f64;
     for (i, s) in sums.into_iter().enumerate() {
-        // Fixed particles keep their state, but their de/dt is the work the rest of the matter
-        // does on them (the boundary-work term of the energy budget).
-        let moving = if p.fixed[i] { 0.0 } else { 1.0 };
-        p.dvdt[i] = s.a * moving;
-        p.dedt[i] = s.de;
-        p.drhodt[i] = s.drho;
-        p.mu_max[i] = s.mu_max;
-        p.vrel_max[i] = s.vrel_max;
+        super::equations::store(p, i, &s.pair, opt);
         st.grad_v[i] = s.grad_v;
-        p.dhdt[i] = if opt.variable_h && opt.integrate_h && !p.fixed[i] {
-            -p.h[i] / (dim * p.rho[i]) * s.drho
-        } else {
-            0.0
-        };
     }
 }
