@@ -13,16 +13,18 @@ use crate::io::outputs::RunOutputs;
 use crate::io::progress::Progress;
 use crate::io::series::SeriesRow;
 use crate::io::snapshot::read_snapshots;
-use crate::io::snapshot::{FieldData, Frame};
+
 use crate::io::{plot, IoError};
 use crate::sim::{Energy, SimError, Simulation, StageTimers};
 use crate::sph::timestep::{Criterion, DtVote};
-use crate::sph::Particles;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::Instant;
+
+mod frame;
+pub use frame::frame;
 
 /// Why a run failed.
 #[derive(Debug, thiserror::Error)]
@@ -146,115 +148,6 @@ pub struct DtLimiter {
     pub material: String,
     /// Simulated time of the step, s.
     pub time_s: f64,
-}
-
-/// One snapshot of the particles, in id order. `rho0[k]` is the reference density of material
-/// `k`, for the `fragment` dataset (friends-of-friends ids, [`crate::coupling::fragments`]),
-/// which every snapshot holds whatever `fields` lists.
-pub fn frame<const D: usize>(
-    p: &Particles<D>,
-    time: f64,
-    step: u64,
-    fields: Option<&[String]>,
-    rho0: &[f64],
-) -> Frame {
-    let mut order: Vec<usize> = (0..p.len()).collect();
-    order.sort_by_key(|&i| p.id[i]);
-    let want = |name: &str| fields.is_none_or(|f| f.iter().any(|x| x == name));
-    let scalar = |v: &[f64]| FieldData::scalar(order.iter().map(|&i| v[i]).collect());
-    let vector = |v: &[crate::sph::Vector<D>]| FieldData::F64 {
-        data: order
-            .iter()
-            .flat_map(|&i| v[i].iter().copied().collect::<Vec<_>>())
-            .collect(),
-        shape: vec![p.len(), D],
-    };
-    let mut out = Vec::new();
-    if want("id") {
-        out.push((
-            "id".into(),
-            FieldData::U64(order.iter().map(|&i| p.id[i]).collect()),
-        ));
-    }
-    if want("material") {
-        out.push((
-            "material".into(),
-            FieldData::U32(order.iter().map(|&i| p.material[i]).collect()),
-        ));
-    }
-    let named: [(&str, &dyn Fn() -> FieldData); 7] = [
-        ("position", &|| vector(&p.x)),
-        ("velocity", &|| vector(&p.v)),
-        ("mass", &|| scalar(&p.m)),
-        ("density", &|| scalar(&p.rho)),
-        ("pressure", &|| scalar(&p.p)),
-        ("internal_energy", &|| scalar(&p.e)),
-        ("smoothing_length", &|| scalar(&p.h)),
-    ];
-    for (name, make) in named {
-        if want(name) {
-            out.push((name.to_string(), make()));
-        }
-    }
-    if let Some(st) = &p.stress {
-        if want("deviatoric_stress") {
-            out.push((
-                "deviatoric_stress".into(),
-                FieldData::F64 {
-                    // Row-major D×D per particle.
-                    data: order
-                        .iter()
-                        .flat_map(|&i| {
-                            let s = st.s[i];
-                            (0..D).flat_map(move |r| (0..D).map(move |c| s[(r, c)]))
-                        })
-                        .collect(),
-                    shape: vec![p.len(), D, D],
-                },
-            ));
-        }
-        if D == 2 && want("deviatoric_stress_zz") {
-            out.push((
-                "deviatoric_stress_zz".into(),
-                FieldData::scalar(
-                    order
-                        .iter()
-                        .map(|&i| crate::sph::stress::s_zz(&st.s[i]))
-                        .collect(),
-                ),
-            ));
-        }
-        if want("plastic_strain") {
-            out.push(("plastic_strain".into(), scalar(&st.eps_p)));
-        }
-        if want("damage") {
-            out.push(("damage".into(), scalar(&st.damage)));
-        }
-    }
-    let pick = |v: &[f64]| order.iter().map(|&i| v[i]).collect::<Vec<f64>>();
-    let x: Vec<_> = order.iter().map(|&i| p.x[i]).collect();
-    let mat_rho0: Vec<f64> = order
-        .iter()
-        .map(|&i| rho0.get(p.material[i] as usize).copied().unwrap_or(0.0))
-        .collect();
-    let opt = crate::coupling::FragmentOptions::default();
-    let damage = p.stress.as_ref().map(|st| pick(&st.damage));
-    let found = crate::coupling::find_fragments(
-        &x,
-        &pick(&p.m),
-        &pick(&p.rho),
-        &mat_rho0,
-        damage.as_deref(),
-        &opt,
-    );
-    if let Ok(f) = found {
-        out.push(("fragment".into(), FieldData::U32(f.label)));
-    }
-    Frame {
-        time,
-        step,
-        fields: out,
-    }
 }
 
 /// Loads, checks and runs a deck file.
