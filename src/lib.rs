@@ -16,7 +16,8 @@
 //! - [`material`]: `Material` = density + EOS + optional strength; EOS models Mie–Grüneisen
 //!   ([`material::eos::mie_gruneisen`]), ideal gas, stiffened gas / Tait, Tillotson; strength
 //!   models elastic, elastic–plastic (von Mises, linear hardening) and Johnson–Cook
-//!   ([`material::strength`]); the built-in library `data/materials.toml`, a source on every entry.
+//!   ([`material::strength`]); Johnson–Cook damage ([`material::damage`]); the built-in library
+//!   `data/materials.toml`, a source on every entry.
 //! - [`deck`]: the TOML schema (`decks/reference.toml` documents every key), errors naming file
 //!   and key path, shapes and particle lattices.
 //! - [`sph`]: `Particles<D>` (structure of arrays; strength fields only when a material has
