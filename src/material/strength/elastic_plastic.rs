@@ -3,7 +3,7 @@
 //! Taylor-bar copper of `../shared/references/experiments.toml [experiments.taylor.copper_bilinear_227]`,
 //! H = E E_t / (E − E_t)).
 
-use super::{required, StrengthParams, YieldLaw};
+use super::{check, required, StrengthParams, YieldLaw};
 use crate::material::{Material, MaterialError};
 use serde::{Deserialize, Serialize};
 
@@ -38,14 +38,13 @@ impl ElasticPlastic {
     /// Fills the constants from the material.
     pub fn resolve(&self, m: &Material) -> Result<StrengthParams, MaterialError> {
         let hardening = self.hardening_modulus.unwrap_or(0.0);
-        if !(hardening >= 0.0) {
-            return Err(MaterialError::InvalidParameter {
-                material: m.name.clone(),
-                parameter: "strength.hardening_modulus".into(),
-                value: hardening,
-                requirement: "non-negative".into(),
-            });
-        }
+        check(
+            hardening >= 0.0,
+            hardening,
+            &m.name,
+            "hardening_modulus",
+            "non-negative",
+        )?;
         Ok(StrengthParams {
             shear_modulus: required(
                 self.shear_modulus,

@@ -3,7 +3,7 @@
 //! with T = T_room + e/c_p from the specific internal energy. Constants per material in
 //! `../shared/references/materials.toml` (`[materials.*.johnson_cook]`).
 
-use super::{required, StrengthParams, YieldLaw};
+use super::{check, required, StrengthParams, YieldLaw};
 use crate::material::{Material, MaterialError};
 use serde::{Deserialize, Serialize};
 
@@ -55,24 +55,10 @@ impl JohnsonCook {
             ("m", self.m),
             ("eps_dot0", self.eps_dot0),
         ] {
-            if !(v > 0.0) {
-                return Err(MaterialError::InvalidParameter {
-                    material: m.name.clone(),
-                    parameter: format!("strength.{key}"),
-                    value: v,
-                    requirement: "positive".into(),
-                });
-            }
+            check(v > 0.0, v, &m.name, key, "positive")?;
         }
         for (key, v) in [("b", self.b), ("c", self.c)] {
-            if !(v >= 0.0) {
-                return Err(MaterialError::InvalidParameter {
-                    material: m.name.clone(),
-                    parameter: format!("strength.{key}"),
-                    value: v,
-                    requirement: "non-negative".into(),
-                });
-            }
+            check(v >= 0.0, v, &m.name, key, "non-negative")?;
         }
         Ok(StrengthParams {
             shear_modulus: required(

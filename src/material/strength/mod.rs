@@ -142,15 +142,34 @@ fn required(
         material: material.to_string(),
         message: format!("the strength model needs `{key}` (set it in the strength table or on the material)"),
     })?;
-    if !(v > 0.0) || !v.is_finite() {
-        return Err(MaterialError::InvalidParameter {
+    check(
+        v > 0.0 && v.is_finite(),
+        v,
+        material,
+        key,
+        "positive and finite",
+    )?;
+    Ok(v)
+}
+
+/// `Ok` when `ok`, else an `InvalidParameter` error naming `strength.<key>` and `requirement`.
+fn check(
+    ok: bool,
+    value: f64,
+    material: &str,
+    key: &str,
+    requirement: &str,
+) -> Result<(), MaterialError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(MaterialError::InvalidParameter {
             material: material.to_string(),
             parameter: format!("strength.{key}"),
-            value: v,
-            requirement: "positive and finite".into(),
-        });
+            value,
+            requirement: requirement.into(),
+        })
     }
-    Ok(v)
 }
 
 impl Strength {
