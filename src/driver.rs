@@ -146,6 +146,9 @@ pub struct RunSummary {
     pub handover: Option<HandoverSummary>,
     /// Σ over SPH steps of the particles stepped (this process and the run it restarted).
     pub sph_particle_steps: u64,
+    /// Builds of the Verlet neighbour list by this process ([`crate::sph::verlet`]): the steps
+    /// that searched and sorted, against `steps` that only filtered.
+    pub neighbour_builds: u64,
 }
 
 /// A time step and the particle, material and criterion that set it.
@@ -532,6 +535,7 @@ pub fn run_scene<const D: usize>(
             .filter(|h| h.freezes())
             .map(handover_summary),
         sph_particle_steps: ds.particle_steps,
+        neighbour_builds: sim.neighbour_builds(),
     };
     if writer.is_some() {
         let path = out_dir.join("summary.json");

@@ -6,7 +6,8 @@
 //! time-step votes, strength fields), plus datasets `state_f64` = [time, last_dt, first_dt,
 //! boundary_work, vote_dt], `state_u64` = [format_version, deck_hash, step, vote_particle,
 //! vote_material, vote_criterion], `dt_counts` (one per criterion, in `Criterion::ALL` order),
-//! `eta`, `driver_json` (the driver's own state as UTF-8 bytes, one per u32) and, for a scene
+//! `eta`, `verlet_x0` and `verlet_h0` (the positions and smoothing lengths of the Verlet list's
+//! last build, [`crate::sph::verlet`]), `driver_json` (the driver's own state as UTF-8 bytes, one per u32) and, for a scene
 //! with rigid bodies, `rigid_world` (u8: the opaque bytes of
 //! [`RigidWorld::save`](crate::rigid::RigidWorld::save)). f64 values are stored as they are, so
 //! a round trip is exact.
@@ -152,6 +153,10 @@ pub fn write_checkpoint<const D: usize>(
     ));
     if !state.eta.is_empty() {
         f.push(("eta".into(), s(&state.eta)));
+    }
+    if !state.verlet_h0.is_empty() {
+        f.push(("verlet_x0".into(), s(&state.verlet_x0)));
+        f.push(("verlet_h0".into(), s(&state.verlet_h0)));
     }
     f.push((
         "driver_json".into(),
@@ -333,6 +338,16 @@ pub fn read_checkpoint<const D: usize>(path: &Path) -> Result<Checkpoint<D>, IoE
         } else {
             Vec::new()
         },
+        verlet_x0: if frame.field("verlet_x0").is_some() {
+            f64s("verlet_x0")?
+        } else {
+            Vec::new()
+        },
+        verlet_h0: if frame.field("verlet_h0").is_some() {
+            f64s("verlet_h0")?
+        } else {
+            Vec::new()
+        },
     };
     let bytes: Vec<u8> = u32s("driver_json")?.into_iter().map(|b| b as u8).collect();
     let driver_json =
@@ -387,6 +402,8 @@ mod tests {
             next_vote: DtVote::unlimited(Criterion::Cfl),
             dt_counts: [(Criterion::Cfl, 17)].into_iter().collect(),
             eta: Vec::new(),
+            verlet_x0: Vec::new(),
+            verlet_h0: Vec::new(),
         }
     }
 

@@ -11,11 +11,12 @@ use crate::material::Material;
 use crate::sph::equations::{self, ForceOptions};
 use crate::sph::integrator::{self, HalfStep};
 use crate::sph::kernel::{CubicSpline, Kernel, KernelShape, WendlandC2};
-use crate::sph::neighbors::{self, NeighborList};
+use crate::sph::neighbors::NeighborList;
 use crate::sph::particles::NewParticle;
 use crate::sph::solid::{self, SolidOptions};
 use crate::sph::stress::{self, StressFields};
 use crate::sph::timestep::{self, Criterion, DtVote, TimestepOptions};
+use crate::sph::verlet::VerletList;
 use crate::sph::Particles;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -140,6 +141,8 @@ pub struct Simulation<const D: usize> {
     /// Stage timers.
     pub timers: StageTimers,
     half: HalfStep<D>,
+    /// The Verlet list the exact `neighbors` are filtered from each evaluation.
+    verlet: VerletList<D>,
     neighbors: NeighborList,
     /// With variable h and summation density: h_i = η_i (m_i/ρ_i)^(1/D), η_i fixed at t = 0.
     eta: Vec<f64>,
@@ -222,6 +225,7 @@ impl<const D: usize> Simulation<D> {
             dt_counts: BTreeMap::new(),
             timers: StageTimers::default(),
             half: HalfStep::default(),
+            verlet: VerletList::default(),
             neighbors: NeighborList::default(),
             eta: Vec::new(),
             strength,
@@ -364,6 +368,11 @@ impl<const D: usize> Simulation<D> {
         flaws.eps_max[old..].copy_from_slice(&added.eps_max);
     }
 
+    /// Builds of the Verlet neighbour list so far (by this process).
+    pub fn neighbour_builds(&self) -> u64 {
+        self.verlet.builds
+    }
+
     /// Number of directed neighbour pairs of the last evaluation.
     pub fn pairs(&self) -> usize {
         self.neighbors.pairs()
@@ -379,11 +388,17 @@ impl<const D: usize> Simulation<D> {
     /// Neighbours, density, EOS and forces at the current positions.
     fn evaluate_with<K: KernelShape>(&mut self) {
         let t0 = Instant::now();
-        let (grid, perm) = neighbors::sort_by_cell(&mut self.particles);
+        // The Verlet list is rebuilt (and the particles sorted by cell) only when it no longer
+        // holds every pair ([`VerletList`]); the exact list is filtered from it every time.
+        let perm = if self.verlet.holds(&self.particles) {
+            None
+        } else {
+            self.verlet.rebuild(&mut self.particles)
+        };
         if let Some(perm) = &perm {
             self.half.permute(perm);
         }
-        self.neighbors = neighbors::find_neighbors(&self.particles, &grid);
+        self.neighbors = self.verlet.exact(&self.particles);
         let t1 = Instant::now();
         if self.options.density == DensityMode::Summation {
             equations::summation_density::<D, K>(&mut self.particles, &self.neighbors);

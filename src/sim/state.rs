@@ -5,6 +5,7 @@
 use super::{SimError, Simulation, SphOptions};
 use crate::material::Material;
 use crate::sph::timestep::{Criterion, DtVote};
+use crate::sph::verlet::VerletList;
 use crate::sph::Particles;
 use std::collections::BTreeMap;
 
@@ -27,6 +28,12 @@ pub struct SimState {
     pub dt_counts: BTreeMap<Criterion, u64>,
     /// η_i of variable h with summation density (empty otherwise), in slot order.
     pub eta: Vec<f64>,
+    /// Positions (flattened, D per particle) and smoothing lengths at the last build of the
+    /// Verlet neighbour list, in slot order ([`crate::sph::verlet::VerletList::saved`]); empty
+    /// before the first build.
+    pub verlet_x0: Vec<f64>,
+    /// See `verlet_x0`.
+    pub verlet_h0: Vec<f64>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -41,6 +48,8 @@ impl<const D: usize> Simulation<D> {
             next_vote: self.next_vote,
             dt_counts: self.dt_counts.clone(),
             eta: self.eta.clone(),
+            verlet_x0: self.verlet.saved().0,
+            verlet_h0: self.verlet.saved().1,
         }
     }
 
@@ -77,6 +86,10 @@ impl<const D: usize> Simulation<D> {
         sim.next_vote = state.next_vote;
         sim.dt_counts = state.dt_counts;
         sim.eta = state.eta;
+        if let Some(list) = VerletList::restore(&sim.particles, &state.verlet_x0, &state.verlet_h0)
+        {
+            sim.verlet = list;
+        }
         Ok(sim)
     }
 }

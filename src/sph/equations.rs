@@ -85,19 +85,6 @@ pub(crate) struct Sums<const D: usize> {
     pub vrel_max: f64,
 }
 
-impl<const D: usize> Sums<D> {
-    /// All zero.
-    pub fn zero() -> Self {
-        Sums {
-            a: Vector::<D>::zeros(),
-            de: 0.0,
-            drho: 0.0,
-            mu_max: 0.0,
-            vrel_max: 0.0,
-        }
-    }
-}
-
 /// Momentum (7), energy (8), continuity and dh/dt, with Monaghan–Gingold viscosity.
 /// Fixed particles receive no derivatives.
 pub fn forces<const D: usize, K: KernelShape>(

@@ -4,10 +4,12 @@ pub mod fracture;
 pub mod integrator;
 pub mod kernel;
 pub mod neighbors;
+pub mod pairs;
 pub mod particles;
 pub mod solid;
 pub mod stress;
 pub mod timestep;
+pub mod verlet;
 pub mod viscosity;
 
 pub use kernel::Kernel;

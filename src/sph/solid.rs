@@ -23,6 +23,7 @@
 use super::equations::ForceOptions;
 use super::kernel::KernelShape;
 use super::neighbors::NeighborList;
+use super::pairs::{self, Accumulate, ChunkSums};
 use super::particles::{Particles, Vector};
 use super::stress::{effective_stress, Matrix, StressFields};
 use rayon::prelude::*;
@@ -169,9 +170,38 @@ pub fn symmetric_eigen<const D: usize>(mut a: Matrix<D>) -> (Vector<D>, Matrix<D
     (Vector::<D>::from_fn(|k, _| a[(k, k)]), q)
 }
 
-struct Sums<const D: usize> {
-    pair: super::equations::Sums<D>,
+/// One particle's sums of the solid pair loop, merged across chunks by [`pairs::accumulate`].
+#[derive(Clone, Copy)]
+struct PairSums<const D: usize> {
+    a: Vector<D>,
+    de: f64,
+    drho: f64,
+    mu_max: f64,
+    /// max |v_ij|² (the square root is taken once, at the end).
+    vrel2_max: f64,
     grad_v: Matrix<D>,
+}
+
+impl<const D: usize> Accumulate for PairSums<D> {
+    fn zero() -> Self {
+        PairSums {
+            a: Vector::<D>::zeros(),
+            de: 0.0,
+            drho: 0.0,
+            mu_max: 0.0,
+            vrel2_max: 0.0,
+            grad_v: Matrix::<D>::zeros(),
+        }
+    }
+    #[inline(always)]
+    fn merge(&mut self, o: &Self) {
+        self.a += o.a;
+        self.de += o.de;
+        self.drho += o.drho;
+        self.mu_max = self.mu_max.max(o.mu_max);
+        self.vrel2_max = self.vrel2_max.max(o.vrel2_max);
+        self.grad_v += o.grad_v;
+    }
 }
 
 /// B_i⁻ᵀ for every particle, B_i = −Σ_j V_j (x_i − x_j) ⊗ ∇_i W_ij over the pairs that enter
@@ -229,7 +259,7 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
     let frictionless = solid.body_contact == BodyContact::Frictionless;
     let body = &p.body;
     let st_ro: &StressFields<D> = st;
-    let sums: Vec<Sums<D>> = {
+    let sums: Vec<PairSums<D>> = {
         let st = st_ro;
         let (x, v, m, rho, pr, c, h) = (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
         let sig: Vec<Matrix<D>> = (0..n)
@@ -248,20 +278,24 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
         let vol: Vec<f64> = (0..n).into_par_iter().map(|j| m[j] / rho[j]).collect();
         let volume_form = opt.interface == InterfaceForm::Volume;
         let material = &p.material;
-        (0..n)
-            .into_par_iter()
-            .map_init(Vec::new, |scalars: &mut Vec<[f64; 3]>, i| {
-                let mut s = super::equations::Sums::<D>::zero();
-                let mut grad_v = Matrix::<D>::zeros();
-                let (xi, vi, hi, ci, rhoi) = (x[i], v[i], h[i], c[i], rho[i]);
+        // One evaluation per pair ([`pairs`]): with x_ji = −x_ij, v_ji = −v_ij and the symmetric
+        // h_ij, Π_ij, f_ij and R_i + R_j, particle j's terms of the module doc's sums are the
+        // pair's force with the opposite sign, −m_i m_j F_ij, its own work
+        // −m_i v_ij·(σ_j/ρ_j² ∇̃_j W_ij + ½ (Π…) ∇W_ij), its continuity term m_i v_ij·∇W_ij and
+        // its velocity gradient −V_i v_ij ⊗ ∇̃_j W_ij.
+        pairs::accumulate(
+            n,
+            nl,
+            |i, upper, sums: &mut ChunkSums<'_, PairSums<D>>, scalars: &mut Vec<[f64; 3]>| {
+                let mut s = PairSums::<D>::zero();
+                let (xi, vi, hi, ci, rhoi, mi) = (x[i], v[i], h[i], c[i], rho[i], m[i]);
                 let sig_i = sig[i];
                 // Pass 1, the scalar chains of every pair (square root and divisions, nothing
                 // carried from one pair to the next, so they overlap): dW/dr / r and (Π_ij, μ_ij).
-                // The values are the same operations as in one pass, so the same bits.
                 scalars.clear();
                 // σ/h^(D+1) of the last h_ij seen: neighbours mostly share one h.
                 let (mut h_last, mut scale) = (f64::NAN, 0.0);
-                for &j in nl.of(i) {
+                for &j in upper {
                     let j = j as usize;
                     let dx = xi - x[j];
                     let r2 = dx.norm_squared();
@@ -286,8 +320,8 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
                     };
                     scalars.push([fac, pij, mu]);
                 }
-                // Pass 2, the tensor sums.
-                for (&j, &[fac, pij, mu]) in nl.of(i).iter().zip(scalars.iter()) {
+                // Pass 2, the tensor sums of both sides.
+                for (&j, &[fac, pij, mu]) in upper.iter().zip(scalars.iter()) {
                     let j = j as usize;
                     let dx = xi - x[j];
                     let r2 = dx.norm_squared();
@@ -318,9 +352,10 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
                         sig_ji /= q;
                     }
                     let mut sym = Matrix::<D>::zeros();
+                    let mut mu_pair = 0.0;
                     if visc_on {
                         sym -= Matrix::<D>::identity() * pij;
-                        s.mu_max = s.mu_max.max(-mu);
+                        mu_pair = -mu;
                     }
                     if let (Some((a, r_t)), false) = (&art, across) {
                         let r = r2.sqrt();
@@ -334,32 +369,51 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
                         };
                         sym += (r_t[i] + r_t[j]) * fn_;
                     }
-                    if corrected {
-                        s.a += (sig_ij * gi + sig_ji * gj + sym * grad) * mj;
-                        s.de -= mj * dv.dot(&(sig_ij * gi + sym * grad * 0.5));
+                    let half_visc = sym * grad * 0.5;
+                    let (force, work_i, work_j) = if corrected {
+                        let (ti, tj) = (sig_ij * gi, sig_ji * gj);
+                        (ti + tj + sym * grad, ti + half_visc, tj + half_visc)
                     } else {
                         // One matrix-vector product per term when B = I.
-                        s.a += (sig_ij + sig_ji + sym) * grad * mj;
-                        s.de -= mj * dv.dot(&((sig_ij + sym * 0.5) * grad));
-                    }
-                    s.drho += if volume_pair {
-                        rhoi * vol[j] * dv.dot(&grad)
-                    } else {
-                        mj * dv.dot(&grad)
+                        let (ti, tj) = (sig_ij * grad, sig_ji * grad);
+                        (ti + tj + sym * grad, ti + half_visc, tj + half_visc)
                     };
-                    s.vrel_max = s.vrel_max.max(dv.norm_squared());
-                    if across {
-                        continue;
+                    let dv_grad = dv.dot(&grad);
+                    let (drho_i, drho_j) = if volume_pair {
+                        (rhoi * vol[j] * dv_grad, rho[j] * vol[i] * dv_grad)
+                    } else {
+                        (mj * dv_grad, mi * dv_grad)
+                    };
+                    let dv2 = dv.norm_squared();
+                    s.a += force * mj;
+                    s.de -= mj * dv.dot(&work_i);
+                    s.drho += drho_i;
+                    s.mu_max = s.mu_max.max(mu_pair);
+                    s.vrel2_max = s.vrel2_max.max(dv2);
+                    let t = sums.at(j);
+                    t.a -= force * mi;
+                    t.de -= mi * dv.dot(&work_j);
+                    t.drho += drho_j;
+                    t.mu_max = t.mu_max.max(mu_pair);
+                    t.vrel2_max = t.vrel2_max.max(dv2);
+                    if !across {
+                        s.grad_v -= dv * gi.transpose() * vol[j];
+                        t.grad_v -= dv * gj.transpose() * vol[i];
                     }
-                    grad_v -= dv * gi.transpose() * vol[j];
                 }
-                s.vrel_max = s.vrel_max.sqrt();
-                Sums { pair: s, grad_v }
-            })
-            .collect()
+                sums.at(i).merge(&s);
+            },
+        )
     };
     for (i, s) in sums.into_iter().enumerate() {
-        super::equations::store(p, i, &s.pair, opt);
+        let pair = super::equations::Sums {
+            a: s.a,
+            de: s.de,
+            drho: s.drho,
+            mu_max: s.mu_max,
+            vrel_max: s.vrel2_max.sqrt(),
+        };
+        super::equations::store(p, i, &pair, opt);
         st.grad_v[i] = s.grad_v;
     }
 }
