@@ -32,8 +32,12 @@
 //! - [`deck`]: the TOML schema (`decks/reference.toml` documents every key), errors naming file
 //!   and key path, shapes and particle lattices.
 //! - [`sph`]: `Particles<D>` (structure of arrays; strength fields only when a material has
-//!   strength), kernels with support 2h, the cell list (particles sorted by cell, CSR neighbour
-//!   lists), equations (6)–(8) of the MAGI paper with continuity and variable h, Monaghan–Gingold
+//!   strength), kernels with support 2h, the cell list (a sparse grid of occupied cells,
+//!   particles sorted by cell, CSR neighbour lists in slot order, strips of cell layers;
+//!   [`sph::neighbors`]) searched out to a skin and kept over steps as a Verlet list
+//!   ([`sph::verlet`], filtered to the exact pairs every step, checkpointed), one evaluation per
+//!   pair in the solid loop ([`sph::pairs`]: even then odd strips in parallel, the same bits on
+//!   any number of threads), equations (6)–(8) of the MAGI paper with continuity and variable h, Monaghan–Gingold
 //!   viscosity, the deviatoric stress with the Jaumann rate and radial return ([`sph::stress`]),
 //!   the solid pair loops with the corrected kernel gradient (velocity gradient, momentum and energy),
 //!   artificial stress and frictionless contact between bodies
