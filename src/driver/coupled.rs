@@ -132,7 +132,7 @@ pub struct HandoverSummary {
     pub frozen_fragments: usize,
     /// Particles in them.
     pub frozen_particles: usize,
-    /// The first [`EVENTS_IN_SUMMARY`] freezes and wakes (all of them are counted in `stats`).
+    /// The first `EVENTS_IN_SUMMARY` freezes and wakes (all of them are counted in `stats`).
     pub events: Vec<HandoverEvent>,
 }
 
