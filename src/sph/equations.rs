@@ -15,6 +15,7 @@ use super::kernel::KernelShape;
 use super::neighbors::NeighborList;
 use super::particles::{Particles, Vector};
 use super::viscosity::Viscosity;
+use super::PAR_MIN_LEN;
 use crate::material::Material;
 use rayon::prelude::*;
 
@@ -35,39 +36,41 @@ pub struct ForceOptions {
 /// Summation density, equation (6). Fixed particles keep their density.
 pub fn summation_density<const D: usize, K: KernelShape>(p: &mut Particles<D>, nl: &NeighborList) {
     let (x, m, h, fixed) = (&p.x, &p.m, &p.h, &p.fixed);
-    p.rho.par_iter_mut().enumerate().for_each(|(i, rho)| {
-        if fixed[i] {
-            return;
-        }
-        let mut sum = m[i] * K::w(0.0, h[i], D);
-        for &j in nl.of(i) {
-            let j = j as usize;
-            let hij = 0.5 * (h[i] + h[j]);
-            let r = (x[i] - x[j]).norm();
-            sum += m[j] * K::w(r, hij, D);
-        }
-        *rho = sum;
-    });
+    p.rho
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(PAR_MIN_LEN)
+        .for_each(|(i, rho)| {
+            if fixed[i] {
+                return;
+            }
+            let mut sum = m[i] * K::w(0.0, h[i], D);
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let hij = 0.5 * (h[i] + h[j]);
+                let r = (x[i] - x[j]).norm();
+                sum += m[j] * K::w(r, hij, D);
+            }
+            *rho = sum;
+        });
 }
 
 /// Pressure and sound speed from each material's EOS. Dispatch is per material: the particles
 /// of one material are swept with that material's EOS.
 pub fn update_eos<const D: usize>(p: &mut Particles<D>, materials: &[Material]) {
     let (rho, e, mat) = (&p.rho, &p.e, &p.material);
-    for (mid, material) in materials.iter().enumerate() {
-        let eos = &material.eos;
-        let mid = mid as u32;
-        p.p.par_iter_mut()
-            .zip(p.c.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (pi, ci))| {
-                if mat[i] == mid {
-                    let (pp, cc) = eos.pressure_and_sound_speed(rho[i], e[i]);
-                    *pi = pp;
-                    *ci = cc;
-                }
-            });
-    }
+    // One pass, each particle with its own material's EOS.
+    p.p.par_iter_mut()
+        .zip(p.c.par_iter_mut())
+        .enumerate()
+        .with_min_len(PAR_MIN_LEN)
+        .for_each(|(i, (pi, ci))| {
+            if let Some(material) = materials.get(mat[i] as usize) {
+                let (pp, cc) = material.eos.pressure_and_sound_speed(rho[i], e[i]);
+                *pi = pp;
+                *ci = cc;
+            }
+        });
 }
 
 /// The per-particle sums of one force evaluation.

@@ -4,6 +4,7 @@
 
 use super::solid::symmetric_eigen;
 use super::stress::{s_zz, DamageTable, Matrix, StrengthTable, StressFields};
+use super::PAR_MIN_LEN;
 use crate::material::damage::{Damage, FlawSet};
 use rayon::prelude::*;
 
@@ -92,25 +93,29 @@ pub fn grow_damage<const D: usize>(st: &mut StressFields<D>, ctx: &FractureCtx, 
         return;
     };
     let s = &st.s;
-    st.damage.par_iter_mut().enumerate().for_each(|(i, dmg)| {
-        let mat = ctx.material[i] as usize;
-        let (Some(Some(Damage::GradyKipp(gk))), Some(Some(sp))) =
-            (ctx.damage.get(mat), ctx.strength.get(mat))
-        else {
-            return;
-        };
-        let sigma1 = max_principal_stress(ctx.p[i], &s[i]);
-        if !(sigma1 > 0.0) {
-            return;
-        }
-        let g = sp.shear_modulus;
-        let k = (ctx.rho[i] * ctx.c[i] * ctx.c[i] - 4.0 * g / 3.0).max(g);
-        let young = 9.0 * k * g / (3.0 * k + g);
-        let eps = sigma1 / young;
-        let n = flaws.count[i];
-        let active = gk.active_flaws(eps, n, flaws.eps_min[i], flaws.eps_max[i]);
-        *dmg = gk.grow(*dmg, active, n, ctx.c[i], ctx.h[i], dt);
-    });
+    st.damage
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(PAR_MIN_LEN)
+        .for_each(|(i, dmg)| {
+            let mat = ctx.material[i] as usize;
+            let (Some(Some(Damage::GradyKipp(gk))), Some(Some(sp))) =
+                (ctx.damage.get(mat), ctx.strength.get(mat))
+            else {
+                return;
+            };
+            let sigma1 = max_principal_stress(ctx.p[i], &s[i]);
+            if !(sigma1 > 0.0) {
+                return;
+            }
+            let g = sp.shear_modulus;
+            let k = (ctx.rho[i] * ctx.c[i] * ctx.c[i] - 4.0 * g / 3.0).max(g);
+            let young = 9.0 * k * g / (3.0 * k + g);
+            let eps = sigma1 / young;
+            let n = flaws.count[i];
+            let active = gk.active_flaws(eps, n, flaws.eps_min[i], flaws.eps_max[i]);
+            *dmg = gk.grow(*dmg, active, n, ctx.c[i], ctx.h[i], dt);
+        });
 }
 
 #[cfg(test)]

@@ -20,6 +20,7 @@
 //! Σ m_j v_ij · ∇W_ij removes density ρ_j/ρ_i times faster than the fluid's own neighbours would.
 
 use super::particles::{Particles, Vector};
+use super::PAR_MIN_LEN;
 use rayon::prelude::*;
 
 /// ρ after `dt` at rate `drhodt`: ρ exp(ρ̇ dt/ρ), positive whenever ρ is (module doc).
@@ -71,6 +72,7 @@ pub fn kick_drift<const D: usize>(
         .zip(p.v.par_iter_mut())
         .zip(half.v.par_iter_mut())
         .enumerate()
+        .with_min_len(PAR_MIN_LEN)
         .for_each(|(i, ((x, v), vh))| {
             if fixed[i] {
                 *vh = *v;
@@ -83,6 +85,7 @@ pub fn kick_drift<const D: usize>(
     p.e.par_iter_mut()
         .zip(half.e.par_iter_mut())
         .enumerate()
+        .with_min_len(PAR_MIN_LEN)
         .for_each(|(i, (e, eh))| {
             if fixed[i] {
                 *eh = *e;
@@ -95,6 +98,7 @@ pub fn kick_drift<const D: usize>(
         p.h.par_iter_mut()
             .zip(half.h.par_iter_mut())
             .enumerate()
+            .with_min_len(PAR_MIN_LEN)
             .for_each(|(i, (h, hh))| {
                 *hh = *h + dhdt[i] * hdt;
                 *h = *hh + dhdt[i] * hdt;
@@ -105,6 +109,7 @@ pub fn kick_drift<const D: usize>(
         st.s.par_iter_mut()
             .zip(st.s_half.par_iter_mut())
             .enumerate()
+            .with_min_len(PAR_MIN_LEN)
             .for_each(|(i, (s, sh))| {
                 *sh = *s + dsdt[i] * hdt;
                 *s = *sh + dsdt[i] * hdt;
@@ -115,6 +120,7 @@ pub fn kick_drift<const D: usize>(
             .par_iter_mut()
             .zip(half.rho.par_iter_mut())
             .enumerate()
+            .with_min_len(PAR_MIN_LEN)
             .for_each(|(i, (rho, rh))| {
                 *rh = advance_density(*rho, drhodt[i], hdt);
                 *rho = advance_density(*rh, drhodt[i], hdt);
@@ -133,30 +139,46 @@ pub fn kick<const D: usize>(
     let hdt = 0.5 * dt;
     let fixed = &p.fixed;
     let (dvdt, dedt, drhodt, dhdt) = (&p.dvdt, &p.dedt, &p.drhodt, &p.dhdt);
-    p.v.par_iter_mut().enumerate().for_each(|(i, v)| {
-        if !fixed[i] {
-            *v = half.v[i] + dvdt[i] * hdt;
-        }
-    });
-    p.e.par_iter_mut().enumerate().for_each(|(i, e)| {
-        if !fixed[i] {
-            *e = half.e[i] + dedt[i] * hdt;
-        }
-    });
-    if integrate_h {
-        p.h.par_iter_mut().enumerate().for_each(|(i, h)| {
-            *h = half.h[i] + dhdt[i] * hdt;
+    p.v.par_iter_mut()
+        .enumerate()
+        .with_min_len(PAR_MIN_LEN)
+        .for_each(|(i, v)| {
+            if !fixed[i] {
+                *v = half.v[i] + dvdt[i] * hdt;
+            }
         });
+    p.e.par_iter_mut()
+        .enumerate()
+        .with_min_len(PAR_MIN_LEN)
+        .for_each(|(i, e)| {
+            if !fixed[i] {
+                *e = half.e[i] + dedt[i] * hdt;
+            }
+        });
+    if integrate_h {
+        p.h.par_iter_mut()
+            .enumerate()
+            .with_min_len(PAR_MIN_LEN)
+            .for_each(|(i, h)| {
+                *h = half.h[i] + dhdt[i] * hdt;
+            });
     }
     if let Some(st) = p.stress.as_mut() {
         let (dsdt, s_half) = (&st.dsdt, &st.s_half);
-        st.s.par_iter_mut().enumerate().for_each(|(i, s)| {
-            *s = s_half[i] + dsdt[i] * hdt;
-        });
+        st.s.par_iter_mut()
+            .enumerate()
+            .with_min_len(PAR_MIN_LEN)
+            .for_each(|(i, s)| {
+                *s = s_half[i] + dsdt[i] * hdt;
+            });
     }
     if integrate_density {
-        p.rho.par_iter_mut().enumerate().for_each(|(i, rho)| {
-            *rho = advance_density(half.rho[i], drhodt[i], hdt);
-        });
+        p.rho
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(PAR_MIN_LEN)
+            .for_each(|(i, rho)| {
+                *rho = advance_density(half.rho[i], drhodt[i], hdt);
+            });
     }
 }

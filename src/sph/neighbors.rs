@@ -202,10 +202,15 @@ pub fn sort_by_cell_with_skin<const D: usize>(
     // Sort by (cell, old slot): unique keys, so the order is the stable one on any thread count.
     let mut order: Vec<(u64, u32)> =
         p.x.par_iter()
+            .with_min_len(super::PAR_MIN_LEN)
             .enumerate()
             .map(|(i, x)| (grid.linear(&grid.cell_coords(x)), i as u32))
             .collect();
-    order.par_sort_unstable();
+    if order.len() < 16 * super::PAR_MIN_LEN {
+        order.sort_unstable();
+    } else {
+        order.par_sort_unstable();
+    }
     let mut start = Vec::new();
     for (k, &(c, _)) in order.iter().enumerate() {
         if grid.keys.last() != Some(&c) {

@@ -26,6 +26,7 @@ use super::neighbors::NeighborList;
 use super::pairs::{self, Accumulate, ChunkSums};
 use super::particles::{Particles, Vector};
 use super::stress::{effective_stress, Matrix, StressFields};
+use super::PAR_MIN_LEN;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -118,6 +119,7 @@ fn artificial_stress_tensors<const D: usize>(
 ) -> Vec<Matrix<D>> {
     (0..p.len())
         .into_par_iter()
+        .with_min_len(PAR_MIN_LEN)
         .map(|i| {
             let sig = effective_stress(p.p[i], &st.s[i], st.damage[i]);
             let (lam, q) = symmetric_eigen(sig);
@@ -264,6 +266,7 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
         let (x, v, m, rho, pr, c, h) = (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
         let sig: Vec<Matrix<D>> = (0..n)
             .into_par_iter()
+            .with_min_len(PAR_MIN_LEN)
             .map(|i| effective_stress(pr[i], &st.s[i], st.damage[i]) / (rho[i] * rho[i]))
             .collect();
         // Between bodies in frictionless contact: −max(p, 0)/ρ² I only.
@@ -275,7 +278,11 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
             Vec::new()
         };
         // V_j = m_j/ρ_j, the same division once per particle instead of once per pair.
-        let vol: Vec<f64> = (0..n).into_par_iter().map(|j| m[j] / rho[j]).collect();
+        let vol: Vec<f64> = (0..n)
+            .into_par_iter()
+            .with_min_len(PAR_MIN_LEN)
+            .map(|j| m[j] / rho[j])
+            .collect();
         let volume_form = opt.interface == InterfaceForm::Volume;
         let material = &p.material;
         // One evaluation per pair ([`pairs`]): with x_ji = −x_ij, v_ji = −v_ij and the symmetric

@@ -11,6 +11,7 @@
 //! Ω = ½(L − Lᵀ), L_αβ = ∂v_α/∂x_β.
 
 use super::particles::apply;
+use super::PAR_MIN_LEN;
 use crate::material::damage::{Damage, FlawSet};
 use crate::material::strength::StrengthParams;
 use nalgebra::SMatrix;
@@ -201,6 +202,7 @@ pub fn update_stress_rates<const D: usize>(
         .par_iter_mut()
         .zip(st.eps_dot.par_iter_mut())
         .enumerate()
+        .with_min_len(PAR_MIN_LEN)
         .for_each(|(i, (ds, ed))| match &table[material[i] as usize] {
             Some(sp) => {
                 let (rate, eps_dot) = stress_rate(&grad[i], &s[i], sp.shear_modulus);
@@ -240,6 +242,7 @@ pub fn plastic_return<const D: usize>(st: &mut StressFields<D>, ctx: &ReturnCtx,
         .zip(st.eps_p.par_iter_mut())
         .zip(st.damage.par_iter_mut())
         .enumerate()
+        .with_min_len(PAR_MIN_LEN)
         .for_each(|(i, ((s, eps_p), dmg))| {
             let mat = ctx.material[i] as usize;
             let Some(sp) = &ctx.strength[mat] else {
@@ -280,11 +283,14 @@ pub fn add_shear_to_sound_speed(
     material: &[u32],
     table: &StrengthTable,
 ) {
-    c.par_iter_mut().enumerate().for_each(|(i, c)| {
-        if let Some(sp) = &table[material[i] as usize] {
-            *c = (*c * *c + 4.0 * sp.shear_modulus / (3.0 * rho[i])).sqrt();
-        }
-    });
+    c.par_iter_mut()
+        .enumerate()
+        .with_min_len(PAR_MIN_LEN)
+        .for_each(|(i, c)| {
+            if let Some(sp) = &table[material[i] as usize] {
+                *c = (*c * *c + 4.0 * sp.shear_modulus / (3.0 * rho[i])).sqrt();
+            }
+        });
 }
 
 /// Σ (m/ρ) S:S/(4G) (J): the deviatoric elastic energy (a part of the internal energy).

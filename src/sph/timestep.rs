@@ -113,6 +113,7 @@ pub struct TimestepOptions {
 pub fn vote<const D: usize>(p: &Particles<D>, opt: &TimestepOptions, visc: &Viscosity) -> DtVote {
     (0..p.len())
         .into_par_iter()
+        .with_min_len(super::PAR_MIN_LEN)
         .filter(|&i| !p.fixed[i])
         .map(|i| {
             let (h, c) = (p.h[i], p.c[i]);
