@@ -39,6 +39,7 @@ pub struct SimState {
 impl<const D: usize> Simulation<D> {
     /// The scalar state, for a checkpoint.
     pub fn state(&self) -> SimState {
+        let (verlet_x0, verlet_h0) = self.verlet.saved();
         SimState {
             time: self.time,
             step: self.step,
@@ -48,8 +49,8 @@ impl<const D: usize> Simulation<D> {
             next_vote: self.next_vote,
             dt_counts: self.dt_counts.clone(),
             eta: self.eta.clone(),
-            verlet_x0: self.verlet.saved().0,
-            verlet_h0: self.verlet.saved().1,
+            verlet_x0,
+            verlet_h0,
         }
     }
 

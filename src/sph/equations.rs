@@ -36,23 +36,20 @@ pub struct ForceOptions {
 /// Summation density, equation (6). Fixed particles keep their density.
 pub fn summation_density<const D: usize, K: KernelShape>(p: &mut Particles<D>, nl: &NeighborList) {
     let (x, m, h, fixed) = (&p.x, &p.m, &p.h, &p.fixed);
-    p.rho
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(PAR_MIN_LEN)
-        .for_each(|(i, rho)| {
-            if fixed[i] {
-                return;
-            }
-            let mut sum = m[i] * K::w(0.0, h[i], D);
-            for &j in nl.of(i) {
-                let j = j as usize;
-                let hij = 0.5 * (h[i] + h[j]);
-                let r = (x[i] - x[j]).norm();
-                sum += m[j] * K::w(r, hij, D);
-            }
-            *rho = sum;
-        });
+    // A neighbour sum per particle: split at the default grain, unlike the cheap passes.
+    p.rho.par_iter_mut().enumerate().for_each(|(i, rho)| {
+        if fixed[i] {
+            return;
+        }
+        let mut sum = m[i] * K::w(0.0, h[i], D);
+        for &j in nl.of(i) {
+            let j = j as usize;
+            let hij = 0.5 * (h[i] + h[j]);
+            let r = (x[i] - x[j]).norm();
+            sum += m[j] * K::w(r, hij, D);
+        }
+        *rho = sum;
+    });
 }
 
 /// Pressure and sound speed from each material's EOS. Dispatch is per material: the particles

@@ -28,12 +28,12 @@ pub trait Accumulate: Copy + Send + Sync {
 }
 
 /// The sums a strip may write: slot `lo + k` at `buf[k]`, its own slots and the next strip's.
-pub struct ChunkSums<'a, A> {
+pub struct StripSums<'a, A> {
     lo: usize,
     buf: &'a mut [A],
 }
 
-impl<A> ChunkSums<'_, A> {
+impl<A> StripSums<'_, A> {
     /// The sums of slot `j` (i itself or any j of the `upper` passed with it).
     #[inline(always)]
     pub fn at(&mut self, j: usize) -> &mut A {
@@ -60,7 +60,7 @@ pub fn accumulate<A, S, F>(n: usize, nl: &NeighborList, visit: F) -> Vec<A>
 where
     A: Accumulate,
     S: Default + Send,
-    F: Fn(usize, &[u32], &mut ChunkSums<'_, A>, &mut S) + Sync,
+    F: Fn(usize, &[u32], &mut StripSums<'_, A>, &mut S) + Sync,
 {
     let b = bounds(n, nl);
     let strips = b.len() - 1;
@@ -79,7 +79,7 @@ where
         }
         pieces.into_par_iter().for_each(|(s, buf)| {
             let lo = b[s];
-            let mut sums = ChunkSums { lo, buf };
+            let mut sums = StripSums { lo, buf };
             let mut scratch = S::default();
             for i in lo..b[s + 1] {
                 // The list is in increasing slot order: the pairs j > i are its tail.
@@ -124,7 +124,7 @@ mod tests {
 
     fn cloud(n: usize) -> Particles<2> {
         let mut p = Particles::<2>::default();
-        // A scrambled lattice with a hole, so chunks and cells are uneven.
+        // A scrambled lattice with a hole, so strips and cells are uneven.
         let mut s = 12345u64;
         for k in 0..n {
             s = s
@@ -155,7 +155,7 @@ mod tests {
         accumulate(
             p.len(),
             nl,
-            |i, upper, sums: &mut ChunkSums<'_, Pull>, _: &mut ()| {
+            |i, upper, sums: &mut StripSums<'_, Pull>, _: &mut ()| {
                 for &j in upper {
                     let j = j as usize;
                     let d = x[j] - x[i];
@@ -229,7 +229,7 @@ mod tests {
         let nl = NeighborList::default();
         assert_eq!(bounds(0, &nl), vec![0, 0]);
         assert_eq!(bounds(5, &nl), vec![0, 5]);
-        let out: Vec<Pull> = accumulate(0, &nl, |_, _, _: &mut ChunkSums<'_, Pull>, _: &mut ()| {});
+        let out: Vec<Pull> = accumulate(0, &nl, |_, _, _: &mut StripSums<'_, Pull>, _: &mut ()| {});
         assert!(out.is_empty());
         // The gather oracle again, on one strip.
         let mut p = cloud(500);

@@ -23,7 +23,7 @@
 use super::equations::ForceOptions;
 use super::kernel::KernelShape;
 use super::neighbors::NeighborList;
-use super::pairs::{self, Accumulate, ChunkSums};
+use super::pairs::{self, Accumulate, StripSums};
 use super::particles::{Particles, Vector};
 use super::stress::{effective_stress, Matrix, StressFields};
 use super::PAR_MIN_LEN;
@@ -172,7 +172,7 @@ pub fn symmetric_eigen<const D: usize>(mut a: Matrix<D>) -> (Vector<D>, Matrix<D
     (Vector::<D>::from_fn(|k, _| a[(k, k)]), q)
 }
 
-/// One particle's sums of the solid pair loop, merged across chunks by [`pairs::accumulate`].
+/// One particle's sums of the solid pair loop ([`pairs::accumulate`]).
 #[derive(Clone, Copy)]
 struct PairSums<const D: usize> {
     a: Vector<D>,
@@ -293,7 +293,7 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
         pairs::accumulate(
             n,
             nl,
-            |i, upper, sums: &mut ChunkSums<'_, PairSums<D>>, scalars: &mut Vec<[f64; 3]>| {
+            |i, upper, sums: &mut StripSums<'_, PairSums<D>>, scalars: &mut Vec<[f64; 3]>| {
                 let mut s = PairSums::<D>::zero();
                 let (xi, vi, hi, ci, rhoi, mi) = (x[i], v[i], h[i], c[i], rho[i], m[i]);
                 let sig_i = sig[i];

@@ -53,7 +53,7 @@ impl<const D: usize> VerletList<D> {
         }
         let worst = (0..p.len())
             .into_par_iter()
-            .with_min_len(1024)
+            .with_min_len(super::PAR_MIN_LEN)
             .map(|i| {
                 let d = (p.x[i] - self.x0[i]).norm() + (p.h[i] - self.h0[i]).max(0.0);
                 if d.is_nan() {
