@@ -20,6 +20,11 @@
 //!    would take to grow it by one spacing (two particles of a tensile-instability pair
 //!    orbiting each other at 1 km/s are never rigid, but they do not spread).
 //!
+//! 4″. A group in exact equilibrium (every particle at the same velocity, bit for bit, with no
+//!    acceleration, work, compression or stress rate: a target standing at rest in its initial
+//!    state) freezes at its first check, without the dwell: it has no transient to wait out,
+//!    and rules 2 and 3 still guard its surroundings.
+//!
 //! 5. A group holding fixed particles freezes only when they are all boundary rings of live
 //!    bodies (a woken satellite patch, or the patch of a frozen fragment) and the group, rings
 //!    included, moves rigidly for the dwell time — every particle, not the rms, within rule

@@ -416,3 +416,60 @@ fn a_bound_pair_freezes_and_a_parting_pair_does_not() {
     println!("parting pair froze together at {parting:?} s");
     assert!(parting.is_none());
 }
+
+const RESTING_PLATE_DECK: &str = r#"
+[simulation]
+dimension = 2
+end_time = "30 us"
+[sph]
+h_over_dx = 1.3
+viscosity = { alpha = 1.0, beta = 2.0 }
+[materials.al]
+base = "al2024"
+[[bodies]]
+name = "plate"
+material = "al"
+spacing = "0.2 mm"
+shape = { type = "rectangle", min = ["0 mm", "0 mm"], max = ["6 mm", "1 mm"] }
+[handover]
+dwell = "1 us"
+check_every = 5
+"#;
+
+/// Steps the resting plate of `RESTING_PLATE_DECK` (one particle nudged by `nudge` m/s along
+/// y) until it freezes or 2 µs pass; returns the time of the freeze.
+fn resting_plate_freezes_at(nudge: f64) -> Option<f64> {
+    let s = scene(RESTING_PLATE_DECK);
+    let mut sim = Simulation::<2>::new(
+        s.particles::<2>().unwrap(),
+        s.materials.clone(),
+        s.sph_options(),
+    )
+    .unwrap();
+    sim.particles.v[7][1] += nudge;
+    let mut h = Handover::new(s.handover, None, &sim);
+    while sim.time < 2e-6 {
+        h.step(&mut sim, 2e-6).unwrap();
+        if h.frozen_particles() > 0 {
+            return Some(sim.time);
+        }
+    }
+    None
+}
+
+#[test]
+fn a_plate_at_rest_freezes_at_its_first_check_and_a_nudged_one_after_the_dwell() {
+    // Rule 4″: at rest in its initial state (zero pressure at ρ0, no stress, v = 0 bit for bit)
+    // the plate is in exact equilibrium and freezes at the first check, 5 steps in.
+    let resting = resting_plate_freezes_at(0.0).expect("the resting plate freezes");
+    println!("resting plate froze at {resting:e} s");
+    assert!(
+        resting < 0.1e-6,
+        "at the first check, not after the dwell: {resting:e} s"
+    );
+    // Nudged by 1 mm/s, far within the rigid floor (2 m/s): rigid, but not in equilibrium, so
+    // it waits out the 1 µs dwell like any fragment.
+    let nudged = resting_plate_freezes_at(1e-3).expect("the nudged plate freezes");
+    println!("nudged plate froze at {nudged:e} s");
+    assert!(nudged >= 1e-6, "after the dwell: {nudged:e} s");
+}

@@ -112,6 +112,12 @@ impl<const D: usize> Handover<D> {
                 }
                 continue;
             }
+            // Rule 4″: a group in exact equilibrium has no transient to wait out and freezes
+            // without the dwell (a target standing at rest in its initial state).
+            if in_equilibrium(p, idx) {
+                ready.push((f, fit));
+                continue;
+            }
             // Rule 4′: bound if it has not grown by a spacing in the time a spread at the
             // relative tolerance would take to grow it by one (the floor is for vibration,
             // which does not spread; it does not shorten the window). Its clock runs whether
@@ -367,4 +373,25 @@ fn spread<const D: usize>(p: &Particles<D>, idx: &[usize], com: &Point3<f64>) ->
     }
     let rg = if m > 0.0 { (r2 / m).sqrt() } else { 0.0 };
     (rg, s / idx.len().max(1) as f64)
+}
+
+/// True when particles `idx` of `p` are in exact equilibrium: every one moves with the first
+/// one's velocity, bit for bit, and has no acceleration, no work, no compression and no stress
+/// rate. The next steps then leave the group as it is (the solver is deterministic) until
+/// other matter comes within reach, which rules 2 and 3 watch: a plate standing at rest in its
+/// initial state (zero pressure at ρ0, no stress) is such a group, and debris in flight, whose
+/// particles part and ring, never is. Rule 4″ of the module doc.
+fn in_equilibrium<const D: usize>(p: &Particles<D>, idx: &[usize]) -> bool {
+    let Some(&first) = idx.first() else {
+        return false;
+    };
+    let v0 = p.v[first];
+    let stress = p.stress.as_ref();
+    idx.iter().all(|&i| {
+        p.v[i] == v0
+            && p.dvdt[i] == Vector::<D>::zeros()
+            && p.dedt[i] == 0.0
+            && p.drhodt[i] == 0.0
+            && stress.is_none_or(|st| st.dsdt[i].iter().all(|&c| c == 0.0))
+    })
 }

@@ -3,8 +3,9 @@
 //! deck run all-SPH (the table removed), compared on what the second impact did.
 //!
 //! - `handover_two_plates` (`decks/two_plates_hybrid.toml`): a 7 km/s Al disc through a 1 mm
-//!   bumper; the rear plate stands 50 cm behind. Compared at the end time, over every particle
-//!   (frozen ones at their bodies' poses):
+//!   bumper; the rear plate, 40 cm wide (wider than the debris footprint), stands 50 cm
+//!   behind. Compared at the end time, over every particle (frozen ones at their bodies'
+//!   poses):
 //!   1. SPH particle-steps, all-SPH / hybrid (issue: ≥ 20) and wall time (hybrid must be less);
 //!   2. rear-plate mass set moving faster than [`MOVING_SPEED`] (at any sample, the first
 //!      step after every [`SAMPLE_S`]: the plate rings, so the set moving at one instant flickers):
