@@ -60,8 +60,8 @@
 //!   body keeps its full mass and inertia (the double count is reported); scenes without a
 //!   satellite or a frozen fragment build no rigid world. The handover
 //!   ([`coupling::handover`]): groups of particles isolated from other matter (within the
-//!   look-ahead) and moving rigidly for a dwell time, or bound (not spreading), freeze into
-//!   rapier bodies
+//!   look-ahead) and moving rigidly for a dwell time, or bound (not spreading), or in exact
+//!   equilibrium (a target at rest: no dwell), freeze into rapier bodies
 //!   ([`coupling::freeze`]: rigid least-squares fit, explicit mass properties, rounded
 //!   convex-hull colliders split for non-convex clouds; [`coupling::frozen`]: particles in the
 //!   body frame, every field), wake back on a predicted contact above the wake speed
