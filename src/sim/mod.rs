@@ -373,9 +373,10 @@ impl<const D: usize> Simulation<D> {
         self.verlet.builds
     }
 
-    /// Number of directed neighbour pairs of the last evaluation.
+    /// Number of directed neighbour pairs (r_ij < h_i + h_j) at the current positions, of the
+    /// list of the last evaluation.
     pub fn pairs(&self) -> usize {
-        self.neighbors.pairs()
+        self.verlet.exact(&self.particles).pairs()
     }
 
     fn evaluate(&mut self) {
@@ -389,7 +390,9 @@ impl<const D: usize> Simulation<D> {
     fn evaluate_with<K: KernelShape>(&mut self) {
         let t0 = Instant::now();
         // The Verlet list is rebuilt (and the particles sorted by cell) only when it no longer
-        // holds every pair ([`VerletList`]); the exact list is filtered from it every time.
+        // holds every pair ([`VerletList`]). The exact list is filtered from it for the gather
+        // loops (summation density, the fluid forces); the solid loop skips the candidates
+        // beyond the support itself, with the same test, at no extra pass over memory.
         let perm = if self.verlet.holds(&self.particles) {
             None
         } else {
@@ -398,7 +401,11 @@ impl<const D: usize> Simulation<D> {
         if let Some(perm) = &perm {
             self.half.permute(perm);
         }
-        self.neighbors = self.verlet.exact(&self.particles);
+        let gather =
+            self.options.density == DensityMode::Summation || self.particles.stress.is_none();
+        if gather {
+            self.neighbors = self.verlet.exact(&self.particles);
+        }
         let t1 = Instant::now();
         if self.options.density == DensityMode::Summation {
             equations::summation_density::<D, K>(&mut self.particles, &self.neighbors);
@@ -418,10 +425,15 @@ impl<const D: usize> Simulation<D> {
             Some(mut st) => {
                 let p = &mut self.particles;
                 stress::add_shear_to_sound_speed(&mut p.c, &p.rho, &p.material, &self.strength);
+                let nl = if gather {
+                    &self.neighbors
+                } else {
+                    self.verlet.candidates()
+                };
                 solid::solid_forces::<D, K>(
                     p,
                     &mut st,
-                    &self.neighbors,
+                    nl,
                     &self.options.forces,
                     &self.options.solid,
                 );

@@ -172,6 +172,14 @@ pub fn symmetric_eigen<const D: usize>(mut a: Matrix<D>) -> (Vector<D>, Matrix<D
     (Vector::<D>::from_fn(|k, _| a[(k, k)]), q)
 }
 
+/// A strip's workspace in the solid pair loop: the pairs of one particle within the support,
+/// and their scalar factors.
+#[derive(Default)]
+struct PairScratch {
+    kept: Vec<u32>,
+    scalars: Vec<[f64; 3]>,
+}
+
 /// One particle's sums of the solid pair loop ([`pairs::accumulate`]).
 #[derive(Clone, Copy)]
 struct PairSums<const D: usize> {
@@ -225,7 +233,9 @@ fn correction_matrices<const D: usize, K: KernelShape>(
                 }
                 let dx = x[i] - x[j];
                 let r2 = dx.norm_squared();
-                if r2 == 0.0 {
+                let reach = h[i] + h[j];
+                // Verlet candidates beyond the support are skipped (the test of the search).
+                if r2 == 0.0 || !(r2 < reach * reach) {
                     continue;
                 }
                 let r = r2.sqrt();
@@ -243,7 +253,9 @@ fn correction_matrices<const D: usize, K: KernelShape>(
 /// Momentum, energy and continuity with the full stress; fills the same derivative fields as
 /// [`super::equations::forces`], and the velocity gradient `st.grad_v` (module doc) in the same
 /// neighbour pass: the forces use the stress predicted at the end of the step, the gradient feeds
-/// the next stress rate. Fixed particles receive no acceleration.
+/// the next stress rate. Fixed particles receive no acceleration. `nl` may hold pairs beyond
+/// the support, as a Verlet list's candidates do ([`super::verlet`]): they are skipped with the
+/// test of [`NeighborList::exact`], so either list gives the same bits.
 pub fn solid_forces<const D: usize, K: KernelShape>(
     p: &mut Particles<D>,
     st: &mut StressFields<D>,
@@ -293,16 +305,28 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
         pairs::accumulate(
             n,
             nl,
-            |i, upper, sums: &mut StripSums<'_, PairSums<D>>, scalars: &mut Vec<[f64; 3]>| {
+            |i, upper, sums: &mut StripSums<'_, PairSums<D>>, scratch: &mut PairScratch| {
                 let mut s = PairSums::<D>::zero();
                 let (xi, vi, hi, ci, rhoi, mi) = (x[i], v[i], h[i], c[i], rho[i], m[i]);
                 let sig_i = sig[i];
+                // Pass 0, the pairs within the support (`upper` may be Verlet candidates): the
+                // test of `NeighborList::exact`, branch-free, into the strip's own scratch.
+                let PairScratch { kept, scalars } = scratch;
+                kept.clear();
+                kept.resize(upper.len(), 0);
+                let mut k = 0;
+                for &j in upper {
+                    let reach = hi + h[j as usize];
+                    kept[k] = j;
+                    k += usize::from((xi - x[j as usize]).norm_squared() < reach * reach);
+                }
+                kept.truncate(k);
                 // Pass 1, the scalar chains of every pair (square root and divisions, nothing
                 // carried from one pair to the next, so they overlap): dW/dr / r and (Π_ij, μ_ij).
                 scalars.clear();
                 // σ/h^(D+1) of the last h_ij seen: neighbours mostly share one h.
                 let (mut h_last, mut scale) = (f64::NAN, 0.0);
-                for &j in upper {
+                for &j in kept.iter() {
                     let j = j as usize;
                     let dx = xi - x[j];
                     let r2 = dx.norm_squared();
@@ -328,7 +352,7 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
                     scalars.push([fac, pij, mu]);
                 }
                 // Pass 2, the tensor sums of both sides.
-                for (&j, &[fac, pij, mu]) in upper.iter().zip(scalars.iter()) {
+                for (&j, &[fac, pij, mu]) in kept.iter().zip(scalars.iter()) {
                     let j = j as usize;
                     let dx = xi - x[j];
                     let r2 = dx.norm_squared();

@@ -79,6 +79,12 @@ impl<const D: usize> VerletList<D> {
         perm
     }
 
+    /// The candidates: every pair within h_i + h_j + skin at the build, and more (valid while
+    /// [`holds`](Self::holds)); for loops that skip pairs beyond the support themselves.
+    pub fn candidates(&self) -> &NeighborList {
+        &self.candidates
+    }
+
     /// The exact neighbour list of `p` (valid while [`holds`](Self::holds)).
     pub fn exact(&self, p: &Particles<D>) -> NeighborList {
         self.candidates.exact(&p.x, &p.h)
