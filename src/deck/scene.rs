@@ -101,6 +101,14 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
             sim.acceleration_factor,
         ));
     }
+    if !(sim.viscosity_dt_coefficient > 0.0 && sim.viscosity_dt_coefficient <= 10.0) {
+        return Err(err(
+            file,
+            "simulation.viscosity_dt_coefficient",
+            "a number in (0, 10]",
+            sim.viscosity_dt_coefficient,
+        ));
+    }
     if !(sim.max_dt_growth >= 1.0) {
         return Err(err(
             file,
@@ -448,6 +456,7 @@ impl Scene {
                 cfl: sim.cfl,
                 acceleration_factor: sim.acceleration_factor,
                 max_growth: sim.max_dt_growth,
+                viscous_coefficient: sim.viscosity_dt_coefficient,
             },
             solid: SolidOptions {
                 corrected_gradient: s.corrected_gradient,

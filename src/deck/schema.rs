@@ -61,6 +61,10 @@ pub struct SimulationSection {
     /// Largest growth of dt from one step to the next; default 1.25.
     #[serde(default = "default_growth", deserialize_with = "de::dimensionless")]
     pub max_dt_growth: f64,
+    /// K of the viscosity time-step criterion C h/(c + K(α c + β max μ)); default 1.2 (Hernquist
+    /// & Katz 1989), 0.6 in Monaghan (1992, §10). `src/sph/timestep.rs` tells when it matters.
+    #[serde(default = "default_viscous_dt", deserialize_with = "de::dimensionless")]
+    pub viscosity_dt_coefficient: f64,
     /// Stop after this many steps even before `end_time` (default: no limit).
     #[serde(default)]
     pub max_steps: Option<u64>,
@@ -68,6 +72,9 @@ pub struct SimulationSection {
 
 fn default_cfl() -> f64 {
     0.3
+}
+fn default_viscous_dt() -> f64 {
+    1.2
 }
 fn default_accel() -> f64 {
     0.25

@@ -5,13 +5,15 @@
 //! - `cfl`: C h_i / (c_i + max_j |v_i − v_j|), the sound crossing of one smoothing length plus the
 //!   fastest relative approach of a neighbour (Galilean invariant, so a body in uniform flight is
 //!   not penalised for its speed);
-//! - `viscosity`: C h_i / (c_i + 1.2 (α c_i + β max_j |μ_ij|)), the form of Hernquist & Katz
-//!   (1989, TREESPH). Monaghan's (1992, §10) δt_cv, as usually quoted, has 0.6 in place of 1.2
-//!   (with C = 0.4), which would lengthen the step by 1.4 (C = 0.3) to 1.8 (C = 0.4) wherever
-//!   α c dominates, i.e. in every solid at rest. It is kept at 1.2 on purpose: with 0.6 the
-//!   liquid of `decks/magi_figure5.toml` runs away (the run stops at 206 µs, at 92 µs with
-//!   C = 0.4, on a CCl4 particle in tension at ρ → 0, p = −56 GPa), although
-//!   `magi_figure6.toml` runs through (28 % fewer steps, energy error 1.2e-4 instead of 2.8e-5);
+//! - `viscosity`: C h_i / (c_i + K (α c_i + β max_j |μ_ij|)), K = 1.2 by default, the form of
+//!   Hernquist & Katz (1989, TREESPH). Monaghan's (1992, §10) δt_cv, as usually quoted, has
+//!   K = 0.6 (with C = 0.4), which lengthens the step by 1.4 (C = 0.3) to 1.8 (C = 0.4) wherever
+//!   α c dominates, i.e. in every solid at rest; a deck sets it with
+//!   `[simulation] viscosity_dt_coefficient`. The default stays 1.2: with 0.6 and the mass form
+//!   at material interfaces the liquid of MAGI Figure 5 ran away (a CCl4 particle in tension at
+//!   ρ → 0), and `magi_figure6.toml` runs through with 28 % fewer steps but an energy error of
+//!   1.2e-4 instead of 2.8e-5. With the volume form the Figure 5 decks run with 0.6 (26 % fewer
+//!   steps, energy error 1.0e-5 instead of 3.4e-6);
 //! - `acceleration`: C_a √(h_i / |a_i|);
 //!
 //! and two that are not particle votes: `growth` (dt may grow by at most a factor per step) and
@@ -107,6 +109,9 @@ pub struct TimestepOptions {
     pub acceleration_factor: f64,
     /// Largest ratio of a step to the previous one.
     pub max_growth: f64,
+    /// K of the `viscosity` criterion C h/(c + K(α c + β max μ)): 1.2 (Hernquist & Katz 1989,
+    /// the default) or Monaghan's (1992, §10) 0.6.
+    pub viscous_coefficient: f64,
 }
 
 /// The smallest step proposed by any non-fixed particle. Deterministic: ties go to the lower id.
@@ -124,7 +129,8 @@ pub fn vote<const D: usize>(p: &Particles<D>, opt: &TimestepOptions, visc: &Visc
                 material: p.material[i],
             };
             let cfl = mk(opt.cfl * h / (c + p.vrel_max[i]), Criterion::Cfl);
-            let visc_dt = opt.cfl * h / (c + 1.2 * (visc.alpha * c + visc.beta * p.mu_max[i]));
+            let visc_dt = opt.cfl * h
+                / (c + opt.viscous_coefficient * (visc.alpha * c + visc.beta * p.mu_max[i]));
             let mut best = cfl.better(mk(visc_dt, Criterion::Viscosity));
             let a = p.dvdt[i].norm();
             if a > 0.0 {

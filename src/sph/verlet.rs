@@ -10,16 +10,21 @@
 //! Any change of the particle set (ids, order or count: freeze, wake, fracture) rebuilds.
 //!
 //! The skin is [`SKIN`] × h_max. In MAGI Figure 5 (2 km/s pellet, h = 1.27 mm) the list is
-//! rebuilt every few steps, and the search and the sort, 30 % of a step when done every step,
-//! fall to a filter over 1.44× the exact pairs.
+//! rebuilt every six steps, and the search and the sort, 30 % of a step when done every step,
+//! fall to a filter over 1.96× the exact pairs. Loops that skip pairs beyond the support
+//! themselves (the solid loop, [`super::solid::solid_forces`]) take the candidates as they are
+//! ([`VerletList::candidates`]); the gather loops take the exact list.
 
 use super::neighbors::{find_neighbors_with_skin, sort_by_cell_with_skin, NeighborList};
 use super::particles::{Particles, Vector};
 use rayon::prelude::*;
 
-/// The skin as a fraction of the largest smoothing length: 0.4 h is a fifth of the support, so
-/// the candidates are (2.4/2)^D times the exact pairs (1.44 in 2D, 1.73 in 3D).
-pub const SKIN: f64 = 0.4;
+/// The skin as a fraction of the largest smoothing length: 0.8 h is two fifths of the support,
+/// so the candidates are (2.8/2)^D times the exact pairs (1.96 in 2D, 2.74 in 3D). The solid
+/// loop filters them branch-free at about a nanosecond each, so a wide skin costs little and
+/// halves the rebuilds of 0.4 h (Figure 5: 3,314 builds in 20,132 steps instead of 6,590;
+/// Figure 3: 628 in 1,828 instead of 1,115; neighbour stage −40 %).
+pub const SKIN: f64 = 0.8;
 
 /// The candidates of a Verlet list and what they were built for.
 #[derive(Clone, Debug, Default)]
