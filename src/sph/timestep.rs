@@ -90,14 +90,6 @@ impl DtVote {
             material: u32::MAX,
         }
     }
-
-    fn better(self, o: DtVote) -> DtVote {
-        if (o.dt, o.particle) < (self.dt, self.particle) {
-            o
-        } else {
-            self
-        }
-    }
 }
 
 /// Time-step coefficients (`[simulation]`).
@@ -114,36 +106,53 @@ pub struct TimestepOptions {
     pub viscous_coefficient: f64,
 }
 
+/// Particle i's proposed step and the criterion that set it (module doc); a NaN maps to zero,
+/// so that the run stops on it instead of the NaN losing every comparison.
+#[inline(always)]
+fn particle_vote<const D: usize>(
+    p: &Particles<D>,
+    i: usize,
+    opt: &TimestepOptions,
+    visc: &Viscosity,
+) -> (f64, Criterion) {
+    let (h, c) = (p.h[i], p.c[i]);
+    let mut best = (opt.cfl * h / (c + p.vrel_max[i]), Criterion::Cfl);
+    let visc_dt =
+        opt.cfl * h / (c + opt.viscous_coefficient * (visc.alpha * c + visc.beta * p.mu_max[i]));
+    if visc_dt < best.0 {
+        best = (visc_dt, Criterion::Viscosity);
+    }
+    let a = p.dvdt[i].norm();
+    if a > 0.0 {
+        let acc = opt.acceleration_factor * (h / a).sqrt();
+        if acc < best.0 {
+            best = (acc, Criterion::Acceleration);
+        }
+    }
+    if best.0.is_nan() {
+        best.0 = 0.0;
+    }
+    best
+}
+
 /// The smallest step proposed by any non-fixed particle. Deterministic: ties go to the lower id.
+/// The scan carries (dt, id, slot) only; the winner's vote is formed once at the end.
 pub fn vote<const D: usize>(p: &Particles<D>, opt: &TimestepOptions, visc: &Viscosity) -> DtVote {
-    (0..p.len())
+    let none = (f64::INFINITY, u64::MAX, usize::MAX);
+    let (_, _, slot) = (0..p.len())
         .into_par_iter()
         .with_min_len(super::PAR_MIN_LEN)
         .filter(|&i| !p.fixed[i])
-        .map(|i| {
-            let (h, c) = (p.h[i], p.c[i]);
-            let mk = |dt: f64, criterion| DtVote {
-                dt,
-                criterion,
-                particle: p.id[i],
-                material: p.material[i],
-            };
-            let cfl = mk(opt.cfl * h / (c + p.vrel_max[i]), Criterion::Cfl);
-            let visc_dt = opt.cfl * h
-                / (c + opt.viscous_coefficient * (visc.alpha * c + visc.beta * p.mu_max[i]));
-            let mut best = cfl.better(mk(visc_dt, Criterion::Viscosity));
-            let a = p.dvdt[i].norm();
-            if a > 0.0 {
-                best = best.better(mk(
-                    opt.acceleration_factor * (h / a).sqrt(),
-                    Criterion::Acceleration,
-                ));
-            }
-            // A NaN vote must not win silently: map it to zero so the run stops on it.
-            if best.dt.is_nan() {
-                best.dt = 0.0;
-            }
-            best
-        })
-        .reduce(|| DtVote::unlimited(Criterion::Cfl), DtVote::better)
+        .map(|i| (particle_vote(p, i, opt, visc).0, p.id[i], i))
+        .reduce(|| none, |a, b| if (b.0, b.1) < (a.0, a.1) { b } else { a });
+    if slot == usize::MAX {
+        return DtVote::unlimited(Criterion::Cfl);
+    }
+    let (dt, criterion) = particle_vote(p, slot, opt, visc);
+    DtVote {
+        dt,
+        criterion,
+        particle: p.id[slot],
+        material: p.material[slot],
+    }
 }
