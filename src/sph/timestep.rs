@@ -156,3 +156,62 @@ pub fn vote<const D: usize>(p: &Particles<D>, opt: &TimestepOptions, visc: &Visc
         material: p.material[slot],
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sph::particles::{NewParticle, Vector};
+
+    fn particles(n: usize) -> Particles<2> {
+        let mut p = Particles::<2>::default();
+        for k in 0..n {
+            p.push(NewParticle {
+                material: k as u32 % 2,
+                body: 0,
+                fixed: false,
+                x: Vector::<2>::new(k as f64, 0.0),
+                v: Vector::<2>::zeros(),
+                m: 1.0,
+                rho: 1.0,
+                e: 0.0,
+                h: 1.0,
+            });
+            p.c[k] = 10.0;
+        }
+        p
+    }
+
+    const OPT: TimestepOptions = TimestepOptions {
+        cfl: 0.3,
+        acceleration_factor: 0.25,
+        max_growth: 1.25,
+        viscous_coefficient: 1.2,
+    };
+
+    #[test]
+    fn the_smallest_step_wins_with_its_criterion_particle_and_material() {
+        let visc = Viscosity::default();
+        let mut p = particles(5);
+        // At rest, every particle's viscosity step (α c) is the smallest; all tie: lowest id.
+        let v = vote(&p, &OPT, &visc);
+        assert_eq!((v.criterion, v.particle), (Criterion::Viscosity, 0));
+        assert_eq!(v.dt, 0.3 / (10.0 + 1.2 * 10.0));
+        // Particle 3 approached fast: its cfl step wins; particle 1's acceleration beats it.
+        p.vrel_max[3] = 1000.0;
+        let v = vote(&p, &OPT, &visc);
+        assert_eq!((v.criterion, v.particle, v.material), (Criterion::Cfl, 3, 1));
+        p.dvdt[1] = Vector::<2>::new(0.0, 1e8);
+        let v = vote(&p, &OPT, &visc);
+        assert_eq!((v.criterion, v.particle), (Criterion::Acceleration, 1));
+        assert_eq!(v.dt, 0.25 * (1.0f64 / 1e8).sqrt());
+        // Fixed particles do not vote; a NaN sound speed votes zero (the run then stops).
+        p.fixed[1] = true;
+        assert_eq!(vote(&p, &OPT, &visc).particle, 3);
+        p.c[4] = f64::NAN;
+        let v = vote(&p, &OPT, &visc);
+        assert_eq!((v.dt, v.particle), (0.0, 4));
+        // Nobody votes: unlimited.
+        p.fixed.iter_mut().for_each(|f| *f = true);
+        assert_eq!(vote(&p, &OPT, &visc).dt, f64::INFINITY);
+    }
+}
