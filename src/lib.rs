@@ -35,7 +35,8 @@
 //!   strength), kernels with support 2h, the cell list (a sparse grid of occupied cells,
 //!   particles sorted by cell, CSR neighbour lists in slot order, strips of cell layers;
 //!   [`sph::neighbors`]) searched out to a skin and kept over steps as a Verlet list
-//!   ([`sph::verlet`], filtered to the exact pairs every step, checkpointed), one evaluation per
+//!   ([`sph::verlet`], skin 0.8 h, checkpointed; the solid loop filters its candidates itself,
+//!   the gather loops take the exact list filtered from them), one evaluation per
 //!   pair in the solid loop ([`sph::pairs`]: even then odd strips in parallel, the same bits on
 //!   any number of threads), equations (6)–(8) of the MAGI paper with continuity and variable h, Monaghan–Gingold
 //!   viscosity, the deviatoric stress with the Jaumann rate and radial return ([`sph::stress`]),

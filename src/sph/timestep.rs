@@ -199,7 +199,10 @@ mod tests {
         // Particle 3 approached fast: its cfl step wins; particle 1's acceleration beats it.
         p.vrel_max[3] = 1000.0;
         let v = vote(&p, &OPT, &visc);
-        assert_eq!((v.criterion, v.particle, v.material), (Criterion::Cfl, 3, 1));
+        assert_eq!(
+            (v.criterion, v.particle, v.material),
+            (Criterion::Cfl, 3, 1)
+        );
         p.dvdt[1] = Vector::<2>::new(0.0, 1e8);
         let v = vote(&p, &OPT, &visc);
         assert_eq!((v.criterion, v.particle), (Criterion::Acceleration, 1));

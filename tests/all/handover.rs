@@ -417,29 +417,18 @@ fn a_bound_pair_freezes_and_a_parting_pair_does_not() {
     assert!(parting.is_none());
 }
 
-const RESTING_PLATE_DECK: &str = r#"
-[simulation]
-dimension = 2
-end_time = "30 us"
-[sph]
-h_over_dx = 1.3
-viscosity = { alpha = 1.0, beta = 2.0 }
-[materials.al]
-base = "al2024"
-[[bodies]]
-name = "plate"
-material = "al"
-spacing = "0.2 mm"
-shape = { type = "rectangle", min = ["0 mm", "0 mm"], max = ["6 mm", "1 mm"] }
-[handover]
-dwell = "1 us"
-check_every = 5
-"#;
-
-/// Steps the resting plate of `RESTING_PLATE_DECK` (one particle nudged by `nudge` m/s along
-/// y) until it freezes or 2 µs pass; returns the time of the freeze.
+/// Steps the resting plate of `DECK_2D` alone (the block removed; dwell 1 µs, a check every 5
+/// steps; one particle nudged by `nudge` m/s along y) until it freezes or 2 µs pass; returns
+/// the time of the freeze.
 fn resting_plate_freezes_at(nudge: f64) -> Option<f64> {
-    let s = scene(RESTING_PLATE_DECK);
+    let path = Path::new("resting_plate.toml");
+    let mut v = deck::parse_value(path, DECK_2D).unwrap();
+    if let Some(bodies) = v.get_mut("bodies").and_then(|b| b.as_array_mut()) {
+        bodies.remove(0);
+    }
+    deck::set_key(&mut v, "handover.dwell", "1 us".into()).unwrap();
+    deck::set_key(&mut v, "handover.check_every", 5.into()).unwrap();
+    let s = deck::build_scene(path, deck::from_value(path, v).unwrap()).unwrap();
     let mut sim = Simulation::<2>::new(
         s.particles::<2>().unwrap(),
         s.materials.clone(),
