@@ -373,8 +373,8 @@ impl<const D: usize> Simulation<D> {
         self.verlet.builds
     }
 
-    /// Number of directed neighbour pairs (r_ij < h_i + h_j) at the current positions, of the
-    /// list of the last evaluation.
+    /// Number of directed neighbour pairs (r_ij < h_i + h_j) at the current positions, filtered
+    /// from the Verlet list's candidates (a statistic: it builds a list).
     pub fn pairs(&self) -> usize {
         self.verlet.exact(&self.particles).pairs()
     }

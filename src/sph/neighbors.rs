@@ -1,4 +1,5 @@
-//! Neighbour search: a cell list rebuilt every step, with particles sorted by cell.
+//! Neighbour search: a cell list with particles sorted by cell (rebuilt when the Verlet list of
+//! [`super::verlet`] no longer holds).
 //!
 //! Cells are cubes of side `2 h_max` (the kernel support of the widest pair, since the pair
 //! smoothing length is h_ij = (h_i + h_j)/2 ≤ h_max), so every neighbour of a particle lies in its
@@ -6,11 +7,14 @@
 //! stored, by their linear index over the bounding box, so a few particles flung a metre away
 //! (MAGI Figure 5 spreads over 1.8 m × 0.4 m with 2.5 mm cells) cost nothing and never coarsen the
 //! cells of the rest. Particles are reordered by (cell index, old slot), i.e. a stable sort on
-//! the cell, so a cell is a contiguous slot range and the pair loops walk memory in order. The neighbour list is stored compressed (CSR): `offsets[i]..offsets[i+1]` indexes
-//! `neighbors`, in cell order then slot order, which makes every gather loop deterministic and
-//! independent of the number of threads.
+//! the cell, so a cell is a contiguous slot range and the pair loops walk memory in order. The
+//! neighbour list is stored compressed (CSR): `offsets[i]..offsets[i+1]` indexes `neighbors`, in
+//! cell order then slot order, which makes every gather loop deterministic and independent of
+//! the number of threads.
 //!
-//! A pair (i, j ≠ i) are neighbours when r_ij < h_i + h_j = 2 h_ij (strictly: W vanishes at 2h).
+//! A pair (i, j ≠ i) are neighbours when r_ij < h_i + h_j = 2 h_ij (strictly: W vanishes at 2h):
+//! [`within`], the one test the search, the exact filter and the loops that filter Verlet
+//! candidates themselves all use, so that they keep the same pairs to the bit.
 
 use super::particles::{Particles, Vector};
 use rayon::prelude::*;
@@ -54,6 +58,13 @@ pub struct NeighborList {
     pub strips: Vec<u32>,
 }
 
+/// True when `xi` and `xj` are closer than `reach` (h_i + h_j, plus the skin in a Verlet
+/// search): |x_i − x_j|² < reach², the neighbour test of the module doc.
+#[inline(always)]
+pub fn within<const D: usize>(xi: &Vector<D>, xj: &Vector<D>, reach: f64) -> bool {
+    (xi - xj).norm_squared() < reach * reach
+}
+
 /// Largest number of strips: enough to balance a few dozen threads over two passes.
 pub const MAX_STRIPS: usize = 32;
 
@@ -94,9 +105,8 @@ impl NeighborList {
                     let mut k = before;
                     for &j in cand {
                         let ju = j as usize;
-                        let reach = hi + h[ju];
                         list[k] = j;
-                        k += usize::from((xi - x[ju]).norm_squared() < reach * reach);
+                        k += usize::from(within(&xi, &x[ju], hi + h[ju]));
                     }
                     list.truncate(k);
                     counts.push((k - before) as u32);
@@ -337,8 +347,7 @@ pub fn find_neighbors_with_skin<const D: usize>(
                     for &(rs, re) in &ranges {
                         let (r0, r1) = (rs as usize, re as usize);
                         for ((j, xj), &hj) in (rs..re).zip(&x[r0..r1]).zip(&h[r0..r1]) {
-                            let reach = hi + hj + skin;
-                            let keep = (xi - xj).norm_squared() < reach * reach;
+                            let keep = within(&xi, xj, hi + hj + skin);
                             scratch[k] = j;
                             k += usize::from(keep & (j as usize != i));
                         }

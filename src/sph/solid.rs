@@ -22,7 +22,7 @@
 
 use super::equations::ForceOptions;
 use super::kernel::KernelShape;
-use super::neighbors::NeighborList;
+use super::neighbors::{within, NeighborList};
 use super::pairs::{self, Accumulate, StripSums};
 use super::particles::{Particles, Vector};
 use super::stress::{effective_stress, Matrix, StressFields};
@@ -231,11 +231,13 @@ fn correction_matrices<const D: usize, K: KernelShape>(
                 if frictionless && body[i] != body[j] {
                     continue;
                 }
+                // Verlet candidates beyond the support are skipped (the test of the search).
+                if !within(&x[i], &x[j], h[i] + h[j]) {
+                    continue;
+                }
                 let dx = x[i] - x[j];
                 let r2 = dx.norm_squared();
-                let reach = h[i] + h[j];
-                // Verlet candidates beyond the support are skipped (the test of the search).
-                if r2 == 0.0 || !(r2 < reach * reach) {
+                if r2 == 0.0 {
                     continue;
                 }
                 let r = r2.sqrt();
@@ -310,15 +312,15 @@ pub fn solid_forces<const D: usize, K: KernelShape>(
                 let (xi, vi, hi, ci, rhoi, mi) = (x[i], v[i], h[i], c[i], rho[i], m[i]);
                 let sig_i = sig[i];
                 // Pass 0, the pairs within the support (`upper` may be Verlet candidates): the
-                // test of `NeighborList::exact`, branch-free, into the strip's own scratch.
+                // test of the search ([`within`]), branch-free, into the strip's own scratch.
                 let PairScratch { kept, scalars } = scratch;
                 kept.clear();
                 kept.resize(upper.len(), 0);
                 let mut k = 0;
                 for &j in upper {
-                    let reach = hi + h[j as usize];
+                    let ju = j as usize;
                     kept[k] = j;
-                    k += usize::from((xi - x[j as usize]).norm_squared() < reach * reach);
+                    k += usize::from(within(&xi, &x[ju], hi + h[ju]));
                 }
                 kept.truncate(k);
                 // Pass 1, the scalar chains of every pair (square root and divisions, nothing
