@@ -74,6 +74,13 @@ fn err(
 /// Checks a parsed deck and resolves its materials.
 pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
     let sim = &deck.simulation;
+    let require = |ok: bool, key: &str, expected: &str, found: f64| {
+        if ok {
+            Ok(())
+        } else {
+            Err(err(file, key, expected, found))
+        }
+    };
     if !(1..=3).contains(&sim.dimension) {
         return Err(err(
             file,
@@ -82,41 +89,36 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
             sim.dimension,
         ));
     }
-    if !(sim.end_time > 0.0) {
-        return Err(err(
-            file,
-            "simulation.end_time",
-            "a positive time",
-            sim.end_time,
-        ));
-    }
-    if !(sim.cfl > 0.0 && sim.cfl <= 1.0) {
-        return Err(err(file, "simulation.cfl", "a number in (0, 1]", sim.cfl));
-    }
-    if !(sim.acceleration_factor > 0.0 && sim.acceleration_factor <= 1.0) {
-        return Err(err(
-            file,
-            "simulation.acceleration_factor",
-            "a number in (0, 1]",
-            sim.acceleration_factor,
-        ));
-    }
-    if !(sim.viscosity_dt_coefficient > 0.0 && sim.viscosity_dt_coefficient <= 10.0) {
-        return Err(err(
-            file,
-            "simulation.viscosity_dt_coefficient",
-            "a number in (0, 10]",
-            sim.viscosity_dt_coefficient,
-        ));
-    }
-    if !(sim.max_dt_growth >= 1.0) {
-        return Err(err(
-            file,
-            "simulation.max_dt_growth",
-            "a number ≥ 1",
-            sim.max_dt_growth,
-        ));
-    }
+    require(
+        sim.end_time > 0.0,
+        "simulation.end_time",
+        "a positive time",
+        sim.end_time,
+    )?;
+    require(
+        sim.cfl > 0.0 && sim.cfl <= 1.0,
+        "simulation.cfl",
+        "a number in (0, 1]",
+        sim.cfl,
+    )?;
+    require(
+        sim.acceleration_factor > 0.0 && sim.acceleration_factor <= 1.0,
+        "simulation.acceleration_factor",
+        "a number in (0, 1]",
+        sim.acceleration_factor,
+    )?;
+    require(
+        sim.viscosity_dt_coefficient > 0.0 && sim.viscosity_dt_coefficient <= 10.0,
+        "simulation.viscosity_dt_coefficient",
+        "a number in (0, 10]",
+        sim.viscosity_dt_coefficient,
+    )?;
+    require(
+        sim.max_dt_growth >= 1.0,
+        "simulation.max_dt_growth",
+        "a number ≥ 1",
+        sim.max_dt_growth,
+    )?;
     let sph = &deck.sph;
     if let Some(h) = sph.h {
         if !(h > 0.0) {
