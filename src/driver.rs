@@ -552,7 +552,22 @@ pub fn run_scene<const D: usize>(
                 .as_deref()
                 .unwrap_or("material");
             let colour = plot::ColourBy::parse(field);
-            plot::plot_run(&out_dir, &colour, Some(times), &scene.material_names)?;
+            let window = scene
+                .deck
+                .output
+                .frame_window
+                .as_ref()
+                .map(|w| plot::Window {
+                    x: [w.x[0], w.x[1]],
+                    y: [w.y[0], w.y[1]],
+                });
+            plot::plot_run(
+                &out_dir,
+                &colour,
+                Some(times),
+                window,
+                &scene.material_names,
+            )?;
         }
     }
     if interrupted {

@@ -350,6 +350,28 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
             return Err(err(file, "output.frame_field", expected, format!("{f:?}")));
         }
     }
+    if let Some(w) = &out.frame_window {
+        if sim.dimension < 2 {
+            let key = "output.frame_window";
+            return Err(err(
+                file,
+                key,
+                "no window in 1D (frames are profiles)",
+                "a window",
+            ));
+        }
+        for (axis, r) in [("x", &w.x), ("y", &w.y)] {
+            if !(r.len() == 2 && r[0].is_finite() && r[1].is_finite() && r[0] < r[1]) {
+                let key = format!("output.frame_window.{axis}");
+                return Err(err(
+                    file,
+                    key,
+                    "two lengths, the first below the second",
+                    format!("{r:?}"),
+                ));
+            }
+        }
+    }
     output_times.push(sim.end_time);
     output_times.sort_by(f64::total_cmp);
     output_times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * sim.end_time);

@@ -291,11 +291,16 @@ pub enum Shape {
         #[serde(default, deserialize_with = "de::opt_length")]
         wall: Option<f64>,
     },
-    /// Polygon (2D), vertices in order.
+    /// Polygon (2D), vertices in order; with `wall`, a hollow polygon: the points within `wall`
+    /// of its boundary are the body's material and the deeper ones its `fill`, on one lattice
+    /// (a filled casing of any outline, such as the paper's liquid-filled pellet of Figure 5).
     Polygon {
         /// Vertices.
         #[serde(deserialize_with = "de::point_list")]
         points: Vec<Vec<f64>>,
+        /// Wall thickness of a hollow polygon (its interior takes the body's `fill`).
+        #[serde(default, deserialize_with = "de::opt_length")]
+        wall: Option<f64>,
     },
     /// Thick polyline (2D): plates of `thickness` centred on each segment, joined at the
     /// vertices — a frame like the paper's.
@@ -347,6 +352,11 @@ pub struct OutputSection {
     /// What the frames are coloured by: `material` (default), `speed` or a scalar dataset.
     #[serde(default)]
     pub frame_field: Option<String>,
+    /// The x–y region the frames show, 2D and 3D (`{ x = ["-12 cm", "28 cm"], y = ["-20 cm",
+    /// "2 cm"] }`); default every particle but the outermost 0.2 % on each axis, which lets the
+    /// ejecta of a long run shrink the target to a few pixels.
+    #[serde(default)]
+    pub frame_window: Option<FrameWindow>,
     /// Out-of-plane thickness of a 1D or 2D run for the debris report (masses per unit length
     /// × extrusion = kg), m; default the projectile's largest extent. Unused in 3D.
     #[serde(default, deserialize_with = "de::opt_length")]
@@ -357,6 +367,18 @@ pub struct OutputSection {
     /// Wall-clock time between checkpoints, s (default 300 s).
     #[serde(default, deserialize_with = "de::opt_time")]
     pub checkpoint_wall: Option<f64>,
+}
+
+/// `output.frame_window`: the x and y ranges of the frames, each [low, high].
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameWindow {
+    /// x range, m.
+    #[serde(deserialize_with = "de::length_vec")]
+    pub x: Vec<f64>,
+    /// y range, m.
+    #[serde(deserialize_with = "de::length_vec")]
+    pub y: Vec<f64>,
 }
 
 fn opt_time_vec<'d, D: serde::Deserializer<'d>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {

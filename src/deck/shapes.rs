@@ -121,8 +121,11 @@ pub fn check(shape: &Shape, dim: usize) -> Result<(), (String, String, String)> 
                 positive("wall", *w)?;
             }
         }
-        Shape::Polygon { points } => {
+        Shape::Polygon { points, wall } => {
             only(&[2], "polygon")?;
+            if let Some(w) = wall {
+                positive("wall", *w)?;
+            }
             if points.len() < 3 {
                 return Err((
                     "points".into(),
@@ -174,7 +177,7 @@ pub fn bounds(shape: &Shape, dim: usize) -> (Vec<f64>, Vec<f64>) {
             axis,
             ..
         } => cylinder_bounds(center, *radius, *length, *axis, dim),
-        Shape::Polygon { points } => points_bounds(points, 0.0),
+        Shape::Polygon { points, .. } => points_bounds(points, 0.0),
         Shape::Polyline { points, thickness } => points_bounds(points, 0.5 * thickness),
     }
 }
@@ -249,12 +252,10 @@ pub fn classify(shape: &Shape, x: &[f64]) -> Region {
             let inner = wall.is_some_and(|w| r < radius - w && along.abs() < 0.5 * length - w);
             solid_or_fill(inside, inner)
         }
-        Shape::Polygon { points } => {
-            if point_in_polygon(x, points) {
-                Region::Solid
-            } else {
-                Region::Outside
-            }
+        Shape::Polygon { points, wall } => {
+            let inside = point_in_polygon(x, points);
+            let inner = inside && wall.is_some_and(|w| distance_to_outline(x, points) > w);
+            solid_or_fill(inside, inner)
         }
         Shape::Polyline { points, thickness } => {
             if in_polyline(x, points, *thickness) {
@@ -302,6 +303,25 @@ fn point_in_polygon(x: &[f64], pts: &[Vec<f64>]) -> bool {
     inside
 }
 
+/// Distance from `x` to the closed outline through `pts` (the nearest point of any edge).
+fn distance_to_outline(x: &[f64], pts: &[Vec<f64>]) -> f64 {
+    let n = pts.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (&pts[i], &pts[(i + 1) % n]);
+            let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+            let (px, py) = (x[0] - a[0], x[1] - a[1]);
+            let len2 = ex * ex + ey * ey;
+            let t = if len2 > 0.0 {
+                ((px * ex + py * ey) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (px - t * ex).hypot(py - t * ey)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// Union of plates of `t` centred on each segment (square ends) and discs of diameter `t` at the
 /// interior vertices (so that joints have no notch).
 fn in_polyline(x: &[f64], pts: &[Vec<f64>], t: f64) -> bool {
@@ -322,4 +342,31 @@ fn in_polyline(x: &[f64], pts: &[Vec<f64>], t: f64) -> bool {
         }
     }
     pts[1..pts.len() - 1].iter().any(|v| dist(x, v) <= half)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(wall: Option<f64>) -> Shape {
+        let points = vec![
+            vec![0.0, 0.0],
+            vec![2.0, 0.0],
+            vec![2.0, 2.0],
+            vec![0.0, 2.0],
+        ];
+        Shape::Polygon { points, wall }
+    }
+
+    #[test]
+    fn a_hollow_polygon_is_wall_within_its_thickness_of_the_outline_and_fill_deeper() {
+        let s = square(Some(0.25));
+        assert_eq!(classify(&s, &[1.0, 1.0]), Region::Fill);
+        assert_eq!(classify(&s, &[1.0, 0.2]), Region::Solid);
+        assert_eq!(classify(&s, &[0.1, 1.9]), Region::Solid);
+        assert_eq!(classify(&s, &[1.0, 0.3]), Region::Fill);
+        assert_eq!(classify(&s, &[2.1, 1.0]), Region::Outside);
+        assert_eq!(classify(&square(None), &[1.0, 1.0]), Region::Solid);
+        assert!(check(&square(Some(0.0)), 2).is_err_and(|(key, ..)| key == "wall"));
+    }
 }

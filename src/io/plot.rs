@@ -24,6 +24,15 @@ use super::{atomic, IoError};
 /// Fraction of a frame's particles left out of its bounding box at each end of each axis.
 pub const OUTLIERS: f64 = 0.002;
 
+/// The x–y region frames show, m: deck `output.frame_window`, `breakup plot --window`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Window {
+    /// x range [low, high].
+    pub x: [f64; 2],
+    /// y range [low, high].
+    pub y: [f64; 2],
+}
+
 /// What the dots are coloured by.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum ColourBy {
@@ -124,13 +133,15 @@ pub(crate) enum Values {
 
 /// Draws frames of the run in `dir` (which holds `snapshots.h5`) into `dir/frames/`.
 ///
-/// `times` selects the frame nearest to each time (s); `None` draws every frame. Returns the
-/// files written. `material_names` (index order) labels the legend; missing names read
+/// `times` selects the frame nearest to each time (s); `None` draws every frame. `window`, in
+/// 2D and 3D, is the x–y region shown (default: the shared extent of the module doc). Returns
+/// the files written. `material_names` (index order) labels the legend; missing names read
 /// `material k`.
 pub fn plot_run(
     dir: &Path,
     colour: &ColourBy,
     times: Option<&[f64]>,
+    window: Option<Window>,
     material_names: &[String],
 ) -> Result<Vec<PathBuf>, IoError> {
     let h5 = dir.join("snapshots.h5");
@@ -141,7 +152,7 @@ pub fn plot_run(
             reason: "holds no frames".into(),
         });
     }
-    let layout = layout(&h5, &file)?;
+    let layout = layout(&h5, &file, window)?;
     let chosen = select(&file.frames, times);
     let out = dir.join("frames");
     std::fs::create_dir_all(&out).map_err(|source| IoError::Write {
@@ -192,8 +203,9 @@ pub(crate) fn real<'a>(frame: &'a Frame, name: &str) -> Option<(&'a [f64], &'a [
     }
 }
 
-/// The extent, spacing and unit shared by all frames of `file`.
-fn layout(h5: &Path, file: &SnapshotFile) -> Result<Layout, IoError> {
+/// The extent, spacing and unit shared by all frames of `file`; `window` replaces the x–y
+/// extent (1D: ignored).
+fn layout(h5: &Path, file: &SnapshotFile, window: Option<Window>) -> Result<Layout, IoError> {
     let d = file.dimension;
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
@@ -227,12 +239,18 @@ fn layout(h5: &Path, file: &SnapshotFile) -> Result<Layout, IoError> {
             (lo[a], hi[a]) = (0.0, 0.0);
         }
     }
+    let window = window.filter(|_| d >= 2);
+    if let Some(w) = window {
+        (lo[0], hi[0], lo[1], hi[1]) = (w.x[0], w.x[1], w.y[0], w.y[1]);
+    }
     let span = (0..d).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
-    // A margin so the outermost dots are not cut.
+    // A margin so the outermost dots are not cut (none on the axes of a window asked for).
     let margin = dx.max(0.03 * span);
     for a in 0..3 {
-        lo[a] -= margin;
-        hi[a] += margin;
+        if window.is_none() || a >= 2 {
+            lo[a] -= margin;
+            hi[a] += margin;
+        }
     }
     let length = if span < 0.03 {
         DisplayUnit {
@@ -338,5 +356,47 @@ mod tests {
         assert_eq!(select(&frames, Some(&[1.2])), vec![1]);
         assert_eq!(ColourBy::parse("velocity"), ColourBy::Speed);
         assert_eq!(ColourBy::parse("damage").name(), "damage");
+    }
+
+    #[test]
+    fn a_window_is_the_x_y_extent_without_margin_and_the_default_follows_the_particles() {
+        // 1,000 particles along x in [0, 1] m, y = 0; one ejected to x = 50 m.
+        let mut x: Vec<f64> = (0..1000).flat_map(|k| [k as f64 * 1e-3, 0.0]).collect();
+        x[0] = 50.0;
+        let frame = Frame {
+            time: 0.0,
+            step: 0,
+            fields: vec![(
+                "position".into(),
+                FieldData::F64 {
+                    data: x,
+                    shape: vec![1000, 2],
+                },
+            )],
+        };
+        let file = SnapshotFile {
+            dimension: 2,
+            deck: "t.toml".into(),
+            frames: vec![frame],
+        };
+        let h5 = Path::new("t.h5");
+        let auto = layout(h5, &file, None).unwrap();
+        // The outermost 0.2 % (here the ejected particle) is left out of the default extent.
+        assert!(
+            auto.hi[0] < 1.1 && auto.lo[0] < 0.0,
+            "{:?} {:?}",
+            auto.lo,
+            auto.hi
+        );
+        let w = Window {
+            x: [0.2, 0.4],
+            y: [-0.1, 0.1],
+        };
+        let win = layout(h5, &file, Some(w)).unwrap();
+        assert_eq!(
+            (win.lo[0], win.hi[0], win.lo[1], win.hi[1]),
+            (0.2, 0.4, -0.1, 0.1)
+        );
+        assert_eq!(win.length.unit, "cm");
     }
 }

@@ -299,16 +299,22 @@ fn scatter(
         .draw()
         .map_err(|e| e.to_string())?;
     let at = |i: usize| (pts[i].0 * l.scale, pts[i].1 * l.scale);
+    // Particles off the extent are left out (plotters would pin them to the frame's edge).
+    let shown = |i: &&usize| {
+        let (x, y) = pts[**i];
+        (x0..=x1).contains(&x) && (y0..=y1).contains(&y)
+    };
     let r = (0.72 * spacing_px).round() as u32;
     if r >= 2 {
         let dots = order
             .iter()
+            .filter(shown)
             .map(|&i| Circle::new(at(i), r, cols[i].filled()));
         chart.draw_series(dots).map_err(|e| e.to_string())?;
     } else {
         // Below 2 px a circle is a cross: squares of one spacing tile a lattice instead.
         let side = spacing_px.ceil().max(2.0) as i32;
-        let dots = order.iter().map(|&i| {
+        let dots = order.iter().filter(shown).map(|&i| {
             EmptyElement::at(at(i)) + Rectangle::new([(0, 0), (side, side)], cols[i].filled())
         });
         chart.draw_series(dots).map_err(|e| e.to_string())?;
