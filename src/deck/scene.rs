@@ -372,6 +372,8 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
             }
         }
     }
+    // The run ends on end_time itself, not on an output a rounding error before it.
+    output_times.retain(|&t| t < sim.end_time * (1.0 - 1e-12));
     output_times.push(sim.end_time);
     output_times.sort_by(f64::total_cmp);
     output_times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * sim.end_time);

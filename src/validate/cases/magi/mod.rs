@@ -78,7 +78,10 @@ pub(crate) struct Run {
 }
 
 /// Runs `scene` to its end time, calling `observe` at t = 0 and every `sample` s of simulated
-/// time; a simulation error stops the run (reported by [`common_rows`]).
+/// time; a simulation error stops the run (reported by [`common_rows`]). The steps also land
+/// on the deck's output times, as `breakup run` does, so that the run checked is the run a user
+/// gets from the deck, step for step (a fracture can turn on a step's length: the Figure 5
+/// plug, `validation/magi/README.md`).
 pub(crate) fn run_sampled(
     scene: &Scene,
     sample: f64,
@@ -89,14 +92,13 @@ pub(crate) fn run_sampled(
     let (e0, p0) = (sim.energy().total, sim.particles.momentum());
     observe(&sim);
     let start = Instant::now();
-    let mut k = 1u64;
-    while sim.time < end {
-        let t = (k as f64 * sample).min(end);
+    for (t, sampled) in stops(&scene.output_times, sample, end) {
         if sim.advance_to(t).is_err() {
             break;
         }
-        observe(&sim);
-        k += 1;
+        if sampled {
+            observe(&sim);
+        }
     }
     Ok(Run {
         wall_s: start.elapsed().as_secs_f64(),
@@ -105,6 +107,38 @@ pub(crate) fn run_sampled(
         e0,
         p0,
     })
+}
+
+/// The times a sampled run stops at, ascending: the deck's output times before `end`, every
+/// `sample` and `end` (always the last, exactly), each with whether it is a sample. A sample within 1e-12 `end` of an output
+/// time (a float apart, as 9 × 20 µs and 180 µs) is that output time, so that no step is cut to
+/// nothing between the two.
+fn stops(outputs: &[f64], sample: f64, end: f64) -> Vec<(f64, bool)> {
+    let n = (end / sample).ceil().max(1.0) as u64;
+    let mut all: Vec<(f64, bool)> = outputs
+        .iter()
+        .filter(|&&t| t < end * (1.0 - 1e-12))
+        .map(|&t| (t, false))
+        .collect();
+    all.extend((1..=n).map(|k| ((k as f64 * sample).min(end), true)));
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<(f64, bool)> = Vec::with_capacity(all.len());
+    for (t, sampled) in all {
+        match out.last_mut() {
+            Some(last) if (t - last.0).abs() <= 1e-12 * end => {
+                if !sampled {
+                    last.0 = t;
+                }
+                last.1 |= sampled;
+            }
+            _ => out.push((t, sampled)),
+        }
+    }
+    // The last stop is the end itself, not a sample a rounding error before it.
+    if let Some(last) = out.last_mut() {
+        last.0 = end;
+    }
+    out
 }
 
 impl Run {
@@ -221,4 +255,25 @@ pub(crate) fn tagged_mass(sim: &Simulation<2>, tag: &[bool]) -> f64 {
 pub(crate) fn largest_gap(mut xs: Vec<f64>) -> f64 {
     xs.sort_by(f64::total_cmp);
     xs.windows(2).map(|w| w[1] - w[0]).fold(f64::NAN, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::stops;
+
+    #[test]
+    fn a_sampled_run_stops_at_the_deck_outputs_and_merges_a_sample_a_float_away() {
+        let outputs: Vec<f64> = (1..=3).map(|k| k as f64 * 20e-6).chain([70e-6]).collect();
+        let s = stops(&outputs, 60e-6, 70e-6);
+        // An output a rounding error before the end (a quick run's shortened end) is the end.
+        assert_eq!(stops(&[0.7 - 0.4], 1.0, 0.3), [(0.3, true)]);
+        let times: Vec<f64> = s.iter().map(|p| p.0).collect();
+        // 3 × 20 µs is 6.000000000000001e-5, a float from the sample at 60 µs: one stop, at the
+        // output's time, observed.
+        assert_eq!(times, vec![20e-6, 40e-6, 3.0 * 20e-6, 70e-6]);
+        assert_eq!(
+            s.iter().map(|p| p.1).collect::<Vec<_>>(),
+            [false, false, true, true]
+        );
+    }
 }
