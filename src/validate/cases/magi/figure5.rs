@@ -1,5 +1,5 @@
 //! `magi_figure5`: the CCl4-filled steel pellet through an aluminium plate and two steel plates
-//! at 2 km/s (the caption's speed; the text says 1.6 km/s) and 60° obliquity
+//! at 2 km/s (the caption's speed; the text says 1.6 km/s) and 60° obliquity, Δx = h
 //! (`decks/magi_figure5.toml`, no failure model, as the paper; `decks/magi_figure5_damage.toml`,
 //! Johnson–Cook failure on the steel). Checked:
 //!
@@ -14,7 +14,9 @@
 //!   particles (with the damage model, failed particles link to nobody), a fragment other than
 //!   the largest, of at least [`PLUG_MIN_FRAC`] of the plate's mass, whose mean velocity differs
 //!   from the largest fragment's by more than 50 m/s. Reported: the heaviest such fragment's
-//!   mass fraction and relative speed (0 and NaN when there is none: the row fails).
+//!   mass fraction and relative speed; when there is none, a mass fraction of 0 and the
+//!   relative speed of the fastest other piece of at least [`PLUG_MIN_FRAC`] (NaN when the plate
+//!   is one piece), and both rows fail.
 //!
 //! Paper's CPU time: 2 hours on the CRAY-2. The target for this deck, under 30 s on
 //! 2 cores, is reported as its own row.
@@ -62,9 +64,9 @@ fn run_deck(case: &str, file: &str, text: &str, level: Level) -> Result<Vec<Row>
     let mut al_moving = f64::NAN;
     let run = run_sampled(&sc, 180e-6, |sim| {
         if sim.step == 0 {
-            pellet = tag_by_initial(sim, |b, _| b <= 1);
-            al = tag_by_initial(sim, |b, _| b == 2);
-            thick = tag_by_initial(sim, |b, _| b == 4);
+            pellet = tag_by_initial(sim, |b, _| b == 0);
+            al = tag_by_initial(sim, |b, _| b == 1);
+            thick = tag_by_initial(sim, |b, _| b == 3);
         } else if al_moving.is_nan() {
             let p = &sim.particles;
             let (mut all, mut moving) = (0.0, 0.0);
@@ -134,18 +136,27 @@ fn run_deck(case: &str, file: &str, text: &str, level: Level) -> Result<Vec<Row>
     ));
     let plate = pieces(sim, &thick);
     let m_plate: f64 = plate.iter().map(|f| f.mass).sum();
-    let plug = plate.first().and_then(|main| {
+    // (mass fraction, speed relative to the largest piece) of every other piece of PLUG_MIN_FRAC
+    // or more, heaviest first.
+    let others: Vec<(f64, f64)> = plate.first().map_or(Vec::new(), |main| {
         plate
             .iter()
             .skip(1)
-            .filter(|f| {
-                f.mass >= PLUG_MIN_FRAC * m_plate
-                    && (f.velocity - main.velocity).norm() > MOTION_SPEED
-            })
+            .filter(|f| f.mass >= PLUG_MIN_FRAC * m_plate)
             .map(|f| (f.mass / m_plate, (f.velocity - main.velocity).norm()))
-            .next()
+            .collect()
     });
-    let (frac, speed) = plug.unwrap_or((0.0, f64::NAN));
+    let frac = others
+        .iter()
+        .find(|&&(_, v)| v > MOTION_SPEED)
+        .map_or(0.0, |&(m, _)| m);
+    // The plug's speed, or the fastest other piece's when none moves fast enough (NaN when the
+    // plate is one piece).
+    let speed = others
+        .iter()
+        .find(|&&(_, v)| v > MOTION_SPEED)
+        .or_else(|| others.iter().max_by(|a, b| a.1.total_cmp(&b.1)))
+        .map_or(f64::NAN, |&(_, v)| v);
     rows.push(run.row(
         case,
         res,
