@@ -130,7 +130,8 @@ pub struct Simulation<const D: usize> {
     pub time: f64,
     /// Steps taken.
     pub step: u64,
-    /// The last step taken, s (0 before the first).
+    /// The last step taken that was not cut short to land on an output, s (0 before the first):
+    /// the base of the growth limit.
     pub last_dt: f64,
     /// The first step taken, s (the reference of the collapse check).
     pub first_dt: f64,
@@ -482,7 +483,12 @@ impl<const D: usize> Simulation<D> {
             self.time + dt
         };
         self.step += 1;
-        self.last_dt = dt;
+        // A step cut short to land on an output says nothing of the stable step: the growth
+        // limit keeps counting from the last full one (else an output a hair after another
+        // would leave a 1e-16 s step that the next steps cannot grow back from).
+        if vote.criterion != Criterion::Output {
+            self.last_dt = dt;
+        }
         *self.dt_counts.entry(vote.criterion).or_insert(0) += 1;
         self.check_physical()?;
         Ok(vote)

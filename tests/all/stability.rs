@@ -67,6 +67,34 @@ fn sweep(speeds: &[f64], spacings: &[f64]) {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
+/// An output a hair after another cuts one step to 1e-16 s. That step is no measure of the stable
+/// step: were it the base of the growth limit (1.25 × the last step), the next steps could not
+/// climb back above the collapse floor and the run would stop with a time-step collapse.
+#[test]
+fn two_outputs_a_hair_apart_do_not_collapse_the_time_step() {
+    let text = deck(1.0, 0.5) + "[output]\ntimes = [\"0.5 us\", \"0.5000000001 us\"]\n";
+    let path = Path::new("outputs_a_hair_apart.toml");
+    let value = breakup::deck::parse_value(path, &text).unwrap();
+    let d = breakup::deck::from_value(path, value).unwrap();
+    let scene = breakup::deck::build_scene(path, d).unwrap();
+    let times = &scene.output_times;
+    assert!(times.len() == 3 && times[1] - times[0] < 1e-15, "{times:?}");
+    let (s, _) = run_scene::<2>(&scene, &RunOptions::default()).expect("no time-step collapse");
+    // The cut step leaves the step sizes around it alone: the run takes no more steps than
+    // the same run with one output at 0.5 µs, plus the cut one.
+    let one = deck(1.0, 0.5) + "[output]\ntimes = [\"0.5 us\"]\n";
+    let value = breakup::deck::parse_value(path, &one).unwrap();
+    let scene =
+        breakup::deck::build_scene(path, breakup::deck::from_value(path, value).unwrap()).unwrap();
+    let (r, _) = run_scene::<2>(&scene, &RunOptions::default()).unwrap();
+    assert!(
+        s.steps <= r.steps + 1,
+        "{} steps against {} with one output",
+        s.steps,
+        r.steps
+    );
+}
+
 #[test]
 fn stability_sweep_reduced() {
     sweep(&[0.5, 3.0, 10.0], &[0.25]);
