@@ -79,9 +79,9 @@ pub(crate) struct Run {
 
 /// Runs `scene` to its end time, calling `observe` at t = 0 and every `sample` s of simulated
 /// time; a simulation error stops the run (reported by [`common_rows`]). The steps also land
-/// on the deck's output times, as `breakup run` does, so that the run checked is the run a user
-/// gets from the deck, step for step (a fracture can turn on a step's length: the Figure 5
-/// plug, `validation/magi/README.md`).
+/// on the deck's output times, as `breakup run` does: where every sample is an output time the
+/// run checked is the run a user gets from the deck, step for step (a fracture can turn on a
+/// step's length: the Figure 5 plug, `validation/magi/README.md`).
 pub(crate) fn run_sampled(
     scene: &Scene,
     sample: f64,
