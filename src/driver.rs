@@ -15,21 +15,22 @@ use crate::io::series::SeriesRow;
 use crate::io::snapshot::read_snapshots;
 
 use crate::io::{plot, IoError};
-use crate::sim::{Energy, SimError, Simulation, StageTimers};
+use crate::sim::{Energy, SimError, Simulation};
 use crate::sph::timestep::{Criterion, DtVote};
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 mod coupled;
 mod frame;
+mod summary;
 use coupled::{
     handover_summary, rigid_summary, run_frame, step_once, write_ledger, write_ledger_file,
 };
 pub use coupled::{HandoverSummary, RigidSummary};
 pub use frame::frame;
+pub use summary::{DtLimiter, RunSummary};
 
 /// Why a run failed.
 #[derive(Debug, thiserror::Error)]
@@ -79,91 +80,6 @@ pub struct RunOptions {
     /// Stop after this many steps in all (overrides `simulation.max_steps`); a checkpoint is
     /// written there, so a later `restart` continues.
     pub max_steps: Option<u64>,
-}
-
-/// The figures of a finished run, written as `summary.json`.
-#[derive(Clone, Debug, Serialize)]
-pub struct RunSummary {
-    /// Deck file.
-    pub deck: String,
-    /// Run name.
-    pub name: String,
-    /// Spatial dimension.
-    pub dimension: usize,
-    /// Particle count.
-    pub particles: usize,
-    /// Steps taken.
-    pub steps: u64,
-    /// Simulated end time reached, s.
-    pub end_time_s: f64,
-    /// Wall time of the step loop, s.
-    pub wall_s: f64,
-    /// particles × steps / wall_s.
-    pub particle_steps_per_s: f64,
-    /// (E_end − E_0) / |E_0|, total (kinetic + internal) energy.
-    pub energy_rel_error: f64,
-    /// |P_end − P_0|, kg m/s (per unit area in 1D, per unit length in 2D).
-    pub momentum_abs_error: f64,
-    /// Steps limited by each criterion.
-    pub dt_limiter_counts: BTreeMap<String, u64>,
-    /// The smallest particle-limited step of the run and what set it.
-    pub dt_min: Option<DtLimiter>,
-    /// Initial energy budget.
-    pub energy_initial: Energy,
-    /// Final energy budget.
-    pub energy_final: Energy,
-    /// Σ m v at t = 0.
-    pub momentum_initial: Vec<f64>,
-    /// Σ m v at the end.
-    pub momentum_final: Vec<f64>,
-    /// Wall time per stage, s.
-    pub stage_wall_s: StageTimers,
-    /// Threads used.
-    pub threads: usize,
-    /// Snapshots written.
-    pub snapshots: usize,
-    /// The error that stopped the run, if any.
-    pub error: Option<String>,
-    /// True when SIGINT/SIGTERM stopped the run (a checkpoint was written).
-    pub interrupted: bool,
-    /// The checkpoint this run continued from, if any.
-    pub restarted_from: Option<String>,
-    /// Strength model of each material that has one (`elastic_plastic`, `johnson_cook`, `elastic`).
-    pub strength: BTreeMap<String, String>,
-    /// Damage model of each material that has one.
-    pub damage: BTreeMap<String, String>,
-    /// Artificial stress (ε, n), when on.
-    pub artificial_stress: Option<(f64, f64)>,
-    /// Kernel-gradient correction of the velocity gradient.
-    pub corrected_gradient: bool,
-    /// Output directory, if outputs were written.
-    pub out_dir: Option<String>,
-    /// Rigid bodies and wakes (absent without rigid matter).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub rigid: Option<RigidSummary>,
-    /// Freezes, wakes, rigid-only steps and ledger drifts (absent without `[handover]`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub handover: Option<HandoverSummary>,
-    /// Σ over SPH steps of the particles stepped (this process and the run it restarted).
-    pub sph_particle_steps: u64,
-    /// Builds of the Verlet neighbour list by this process ([`crate::sph::verlet`]): the steps
-    /// that searched and sorted, against `steps` that only filtered.
-    pub neighbour_builds: u64,
-}
-
-/// A time step and the particle, material and criterion that set it.
-#[derive(Clone, Debug, Serialize, serde::Deserialize)]
-pub struct DtLimiter {
-    /// The step, s.
-    pub dt_s: f64,
-    /// Criterion (`cfl`, `viscosity`, `acceleration`).
-    pub criterion: String,
-    /// Particle id.
-    pub particle: u64,
-    /// Material name.
-    pub material: String,
-    /// Simulated time of the step, s.
-    pub time_s: f64,
 }
 
 /// Loads, checks and runs a deck file.
