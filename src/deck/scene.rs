@@ -10,6 +10,7 @@ use super::shapes::{self, Region};
 use super::DeckError;
 
 mod check_body;
+mod output;
 mod satellite;
 use crate::material::{Material, MaterialLibrary};
 use crate::sim::SphOptions;
@@ -19,6 +20,7 @@ use crate::sph::solid::SolidOptions;
 use crate::sph::timestep::TimestepOptions;
 use crate::sph::{Particles, Vector};
 use check_body::check_body;
+use output::output_times;
 pub use satellite::SatelliteScene;
 use std::path::{Path, PathBuf};
 
@@ -306,89 +308,7 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
             }
         }
     }
-    let out = &deck.output;
-    let mut output_times = Vec::new();
-    if let Some(dt) = out.interval {
-        if !(dt > 0.0) {
-            return Err(err(file, "output.interval", "a positive time", dt));
-        }
-        let n = (sim.end_time / dt).floor() as u64;
-        if n > 100_000 {
-            return Err(err(file, "output.interval", "at most 100000 snapshots", n));
-        }
-        output_times.extend((1..=n).map(|k| k as f64 * dt));
-    }
-    if let Some(times) = &out.times {
-        for (k, &t) in times.iter().enumerate() {
-            if !(t >= 0.0 && t <= sim.end_time) {
-                return Err(err(
-                    file,
-                    format!("output.times[{k}]"),
-                    "a time in [0, end_time]",
-                    t,
-                ));
-            }
-            if t > 0.0 {
-                output_times.push(t);
-            }
-        }
-    }
-    // PNG frames are drawn from snapshots, so every frame time is a snapshot time.
-    for (k, &t) in out.frames.iter().flatten().enumerate() {
-        if !(t >= 0.0 && t <= sim.end_time) {
-            let key = format!("output.frames[{k}]");
-            return Err(err(file, key, "a time in [0, end_time]", t));
-        }
-        if t > 0.0 {
-            output_times.push(t);
-        }
-    }
-    if let Some(f) = &out.frame_field {
-        let scalar = |n: &&str| *n == f && !matches!(*n, "id" | "position" | "velocity");
-        if !(f == "speed" || f == "velocity" || FIELDS.iter().any(scalar)) {
-            let expected = "material, speed or a scalar dataset (density, pressure, …)";
-            return Err(err(file, "output.frame_field", expected, format!("{f:?}")));
-        }
-    }
-    if let Some(w) = &out.frame_window {
-        if sim.dimension < 2 {
-            let key = "output.frame_window";
-            return Err(err(
-                file,
-                key,
-                "no window in 1D (frames are profiles)",
-                "a window",
-            ));
-        }
-        for (axis, r) in [("x", &w.x), ("y", &w.y)] {
-            if !(r.len() == 2 && r[0].is_finite() && r[1].is_finite() && r[0] < r[1]) {
-                let key = format!("output.frame_window.{axis}");
-                return Err(err(
-                    file,
-                    key,
-                    "two lengths, the first below the second",
-                    format!("{r:?}"),
-                ));
-            }
-        }
-    }
-    // The run ends on end_time itself, not on an output a rounding error before it.
-    output_times.retain(|&t| t < sim.end_time * (1.0 - 1e-12));
-    output_times.push(sim.end_time);
-    output_times.sort_by(f64::total_cmp);
-    output_times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * sim.end_time);
-    if let Some(fields) = &out.fields {
-        for (k, f) in fields.iter().enumerate() {
-            if !FIELDS.contains(&f.as_str()) {
-                return Err(err(
-                    file,
-                    format!("output.fields[{k}]"),
-                    &format!("one of: {}", FIELDS.join(", ")),
-                    format!("{f:?}"),
-                ));
-            }
-        }
-    }
+    let output_times = output_times(file, &deck.output, sim)?;
     let name = sim.name.clone().unwrap_or_else(|| {
         file.file_stem()
             .map(|s| s.to_string_lossy().into_owned())
