@@ -1,6 +1,6 @@
-//! `breakup plot DIR [--field F] [--times T…] [--window X0 X1 Y0 Y1]`: PNG frames of a finished run from its
-//! `snapshots.h5`, into `DIR/frames/` (every frame without `--times`, else the nearest frame to
-//! each time).
+//! `breakup plot DIR [--field F] [--times T…] [--window X0 X1 Y0 Y1]`: PNG frames of a finished
+//! run from its `snapshots.h5`, into `DIR/frames/` (every frame without `--times`, else the
+//! nearest frame to each time; the x–y region `--window` when given).
 use crate::io::plot::{plot_run, ColourBy, Window};
 use crate::units;
 use std::path::PathBuf;

@@ -146,15 +146,11 @@ fn run_deck(case: &str, file: &str, text: &str, level: Level) -> Result<Vec<Row>
             .map(|f| (f.mass / m_plate, (f.velocity - main.velocity).norm()))
             .collect()
     });
-    let frac = others
-        .iter()
-        .find(|&&(_, v)| v > MOTION_SPEED)
-        .map_or(0.0, |&(m, _)| m);
+    let plug = others.iter().find(|&&(_, v)| v > MOTION_SPEED);
+    let frac = plug.map_or(0.0, |&(m, _)| m);
     // The plug's speed, or the fastest other piece's when none moves fast enough (NaN when the
     // plate is one piece).
-    let speed = others
-        .iter()
-        .find(|&&(_, v)| v > MOTION_SPEED)
+    let speed = plug
         .or_else(|| others.iter().max_by(|a, b| a.1.total_cmp(&b.1)))
         .map_or(f64::NAN, |&(_, v)| v);
     rows.push(run.row(

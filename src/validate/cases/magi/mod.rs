@@ -110,9 +110,9 @@ pub(crate) fn run_sampled(
 }
 
 /// The times a sampled run stops at, ascending: the deck's output times before `end`, every
-/// `sample` and `end` (always the last, exactly), each with whether it is a sample. A sample within 1e-12 `end` of an output
-/// time (a float apart, as 9 × 20 µs and 180 µs) is that output time, so that no step is cut to
-/// nothing between the two.
+/// `sample` and `end` (always the last, exactly), each with whether it is a sample. A sample
+/// within 1e-12 `end` of an output time (a float apart, as 9 × 20 µs and 180 µs) is that output
+/// time, so that no step is cut to nothing between the two.
 fn stops(outputs: &[f64], sample: f64, end: f64) -> Vec<(f64, bool)> {
     let n = (end / sample).ceil().max(1.0) as u64;
     let mut all: Vec<(f64, bool)> = outputs
