@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- The generic satellite of Figure 1 of the paper (../shared/seed/000_7ba3ae32a143bd6a.txt):
+<!-- The generic satellite of Figure 1 of the MAGI paper (Libersky, Allahdadi & Carney):
      a hollow ~1 m box bus with 2 mm Al 6061-T6 walls, a propellant tank, electronics, a battery, a
      reaction wheel, two solar-array wings on booms and an antenna on a mast.
      Engineering estimates for a ~100 kg smallsat: see satellites/README.md for every number.

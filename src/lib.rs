@@ -1,6 +1,6 @@
 //! # breakup
 //!
-//! Satellite breakup under hypervelocity impact, after `../shared/DESIGN.md`. As built: the SPH
+//! Satellite breakup under hypervelocity impact (architecture: `docs/architecture.md`). The SPH
 //! solver for fluids and solids, decks, outputs, debris reports and verification; the rigid
 //! world and the URDF satellite, coupled to SPH by the wake rule (a dormant satellite component
 //! becomes SPH where it is hit, attached to its rigid remainder through boundary particles); the
@@ -50,8 +50,8 @@
 //! - [`driver`]: a run from deck to outputs, checkpoints every output / wall interval, restart,
 //!   SIGINT/SIGTERM; [`io`]: atomic writes, HDF5 snapshots (pure Rust) and checkpoints, the XDMF
 //!   index for ParaView, `series.csv`, PNG frames (`breakup plot`), progress.
-//! - [`coupling`]: fragments by friends-of-friends on the cell list (for the reports now, for
-//!   the freeze rule later); the wake rule ([`coupling::wake`]: parry contact prediction, wake
+//! - [`coupling`]: fragments by friends-of-friends on the cell list (for the reports and the
+//!   freeze rule); the wake rule ([`coupling::wake`]: parry contact prediction, wake
 //!   speed Y/(ρ0 c0), lattice patch of the component within the wake radius, small components
 //!   whole; another patch for an arrival far from a component's patches, none for a filled
 //!   one), boundary particles that move with their body and return the SPH forces as its

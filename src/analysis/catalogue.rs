@@ -11,7 +11,7 @@
 //!   of that side). In 2D the third extent, and in 1D the second and third, is the extrusion
 //!   thickness;
 //! - area Ac(Lc) of the SBM ([`super::sbm::area`], the `area_small`/`area_large` fits of
-//!   `../shared/references/experiments.toml` `breakup.nasa_sbm`) and A/m;
+//!   Johnson et al. 2001, as in esa/NASA-breakup-model-cpp) and A/m;
 //! - largest damage (where the run has a damage field), mass-weighted mean specific internal
 //!   energy, and a `below_resolution` flag for fragments of fewer than `min_particles`
 //!   particles (default [`DEFAULT_MIN_PARTICLES`] = 5: a fragment of fewer particles has no

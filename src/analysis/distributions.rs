@@ -1,5 +1,5 @@
 //! Debris distributions of a catalogue, each beside the NASA Standard Breakup Model's curve for
-//! the same event ([`super::sbm`]; `../shared/references/experiments.toml` `breakup.nasa_sbm`).
+//! the same event ([`super::sbm`]; Johnson et al. 2001, Adv. Space Res. 28(9)).
 //!
 //! - cumulative N(>Lc) and N(>m) (log–log); the SBM's N(>m) maps Lc to mass through
 //!   m = Ac(Lc) / (A/m)_median(Lc);

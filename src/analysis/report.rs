@@ -335,8 +335,7 @@ fn build<const D: usize>(
         mean_dv_m_s: mean_dv(&all),
     };
     let mut notes = vec![
-        "NASA SBM: Johnson et al. 2001 (Adv. Space Res. 28(9)), as in esa/NASA-breakup-model-cpp; \
-         formulas in ../shared/references/experiments.toml breakup.nasa_sbm"
+        "NASA SBM: Johnson et al. 2001 (Adv. Space Res. 28(9)), as in esa/NASA-breakup-model-cpp"
             .to_string(),
         "Particles below the density or damage gate are singletons, counted as unresolved fragments"
             .to_string(),

@@ -1,9 +1,10 @@
 //! The NASA Standard Breakup Model (SBM): Johnson, Krisko, Liou & Anz-Meador 2001, "NASA's new
 //! breakup model of EVOLVE 4.0", Adv. Space Res. 28(9), 1377–1384, as implemented in
 //! esa/NASA-breakup-model-cpp (`Explosion.cpp`, `Collision.cpp`, `Breakup.cpp`,
-//! `UtilityAreaMassRatio.h`). Every formula below is transcribed in
-//! `../shared/references/experiments.toml`, section `breakup.nasa_sbm`, and tested against
-//! `breakup.nasa_sbm.samples` and `experiments.debrisat`.
+//! `UtilityAreaMassRatio.h`; also SDiserens/Debris-Models `NASAStdBrkUpMdl.cpp`). Every formula
+//! below is tested against numbers computed from those formulas (catastrophic collision of
+//! 1000 kg, explosion with S = 1) and against DebriSat (NASA NTRS 20190033496: 56 kg target,
+//! about 85,000 fragments ≥ 2 mm predicted by the SBM).
 //!
 //! Conventions: Lc (characteristic length) in m, masses in kg, speeds in m/s, λ = log10(Lc/m),
 //! χ = log10(A/m / (m²/kg)).

@@ -1,4 +1,4 @@
-//! The freeze rule's geometry and mechanics (SPH → rigid, `../shared/DESIGN.md` § Freeze): the
+//! The freeze rule's geometry and mechanics (SPH → rigid, `docs/architecture.md`): the
 //! rigid motion that best fits a fragment's particles, its mass properties, and its collider.
 //!
 //! **Fit.** For particles of masses m_i at x_i with velocities v_i (D ≤ 3, padded to 3D):

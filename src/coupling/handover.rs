@@ -1,5 +1,5 @@
-//! [`Handover`]: debris handed between SPH and rigid bodies both ways (`../shared/DESIGN.md`
-//! § Freeze, Wake, Time), on top of a satellite's [`SatelliteCoupling`] or of a rigid world of
+//! [`Handover`]: debris handed between SPH and rigid bodies both ways (`docs/architecture.md`
+//! § Freeze and wake, Time), on top of a satellite's [`SatelliteCoupling`] or of a rigid world of
 //! its own, made at the first freeze (a scene with no body builds none).
 //!
 //! **Freeze** (SPH → rigid), checked every `check_every` SPH steps on groups of particles:

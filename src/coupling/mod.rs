@@ -1,8 +1,8 @@
 //! Coupling between the SPH particles and the rigid world.
 //!
 //! - [`fragments`]: friends-of-friends clustering of particles on the cell list, written into
-//!   every snapshot and shared with [`crate::analysis`] (and, later, the freeze rule).
-//! - [`wake`]: the wake rule (rigid → SPH) of `../shared/DESIGN.md`: contact prediction, the
+//!   every snapshot and shared with [`crate::analysis`] and the freeze rule ([`handover`]).
+//! - [`wake`]: the wake rule (rigid → SPH; `docs/architecture.md`): contact prediction, the
 //!   wake speed, and the lattice patch a component wakes into.
 //! - [`boundary`]: the boundary particles that attach a patch to its rigid body (body motion
 //!   imposed on them; their SPH forces summed into the body's wrench).

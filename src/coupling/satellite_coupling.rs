@@ -2,7 +2,7 @@
 //! dormant components woken where they are hit ([`super::wake`]) and woken patches held by
 //! their boundary particles ([`super::boundary`]).
 //!
-//! One coupled step (the SPH step dt, `../shared/DESIGN.md` § Time):
+//! One coupled step (the SPH step dt, `docs/architecture.md` § Time):
 //! `wake check → dt = SPH vote → F(t) → rigid step(dt) → place boundary at t+dt → SPH step →
 //! F(t+dt) → body impulse ½dt(F(t)+F(t+dt))`.
 //!

@@ -1,4 +1,4 @@
-//! The wake rule (rigid → SPH) of `../shared/DESIGN.md`: when SPH matter is predicted to touch a
+//! The wake rule (rigid → SPH; `docs/architecture.md`): when SPH matter is predicted to touch a
 //! dormant satellite component fast enough to deform it, the region of the component around the
 //! contact point becomes SPH particles.
 //!

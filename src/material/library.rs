@@ -1,7 +1,7 @@
 //! The built-in material library, `data/materials.toml`, embedded in the binary.
 //!
 //! The file is an array of `[[material]]` tables, each a [`Material`] in plain SI numbers with
-//! a `source` citing `../shared/references/materials.toml` and the primary references
+//! a `source` citing the publication or repository each number was read from
 //! (Steinberg 1996 UCRL-MA-106439 via Uintah; Spheral; miluphcuda/Benz & Asphaug 1999;
 //! Meyers 1994; pyBLOSSUM), and a `status` where a number is unverified, a gap or a proxy.
 
@@ -152,8 +152,12 @@ mod tests {
         for m in lib.iter() {
             m.validate().expect("validates");
             assert!(!m.source.trim().is_empty(), "{} has no source", m.name);
+            // A source names a publication or repository, not a path outside this repository.
             assert!(
-                m.source.contains("../shared/references/materials.toml") || m.name == "ideal_gas"
+                !m.source.contains("../"),
+                "{} cites a path: {}",
+                m.name,
+                m.source
             );
             let (p, c) = m.pressure_and_sound_speed(m.rho0, 0.0);
             assert!(
@@ -181,8 +185,8 @@ mod tests {
 
     #[test]
     fn steinberg_aluminium_matches_the_flyer_plate_reference() {
-        // ../shared/references/verification.toml [verification.flyer_plate_symmetric_1kmps]:
-        // Al2024 at up = 500 m/s: Us = 5997 m/s, P = 8.351 GPa.
+        // Symmetric flyer plate at 1 km/s, Rankine–Hugoniot with Steinberg's 2024 Hugoniot
+        // (c0 = 5328 m/s, s = 1.338, ρ0 = 2785): at up = 500 m/s, Us = 5997 m/s, P = 8.351 GPa.
         let lib = MaterialLibrary::builtin().expect("parses");
         let Some(Eos::MieGruneisen(mg)) = lib.get("al2024").map(|m| &m.eos) else {
             panic!("al2024 is Mie-Gruneisen");

@@ -3,8 +3,8 @@
 //!
 //! Equations of state are in [`eos`]: Mie–Grüneisen (Steinberg 1996, UCRL-MA-106439),
 //! ideal and stiffened gas, Tait, and Tillotson (Tillotson 1962; Melosh 1989; Benz & Asphaug
-//! 1999). Library numbers come from `../shared/references/materials.toml`; each entry cites its
-//! source and says, in `status`, where the reference marks a value unverified, a gap or a proxy.
+//! 1999). Library numbers (`data/materials.toml`) each cite the publication or repository they
+//! were read from, and say, in `status`, where a value is unverified, a gap or a proxy.
 //!
 //! Decks take a library entry and override single parameters with
 //! [`Material::with_overrides`], e.g. `[materials.al] base = "al2024", yield_stress = "300 MPa"`.

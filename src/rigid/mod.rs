@@ -9,7 +9,7 @@
 //! A scene without rigid bodies has no rigid world: the caller holds an `Option<RigidWorld>`
 //! and nothing here allocates otherwise. This module knows nothing of SPH.
 //!
-//! # rapier 0.36 / parry 0.31 conventions (measured, see `../shared/STACK.md`)
+//! # rapier 0.36 / parry 0.31 conventions (found by building and running them; tested here)
 //! - rapier's public math is glam (`DVec3`, `DQuat`, `Pose`); our public API is nalgebra 0.35
 //!   (`Vector3`, `Point3`, `Isometry3`, `Matrix3`) and converts at this boundary
 //!   ([`to_na`], [`from_na`], `Isometry3::into()`).

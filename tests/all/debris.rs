@@ -1,7 +1,7 @@
 //! Debris characterisation: fragments (friends-of-friends) on synthetic clouds and against the
 //! O(N²) oracle, the catalogue's masses, sizes and speeds, the NASA Standard Breakup Model
-//! against `../shared/references/experiments.toml` (`breakup.nasa_sbm.samples`,
-//! `experiments.debrisat`), and `breakup report` on a coarse run of `decks/impact_2d.toml`.
+//! against numbers computed from its formulas (Johnson et al. 2001) and DebriSat (NASA NTRS
+//! 20190033496), and `breakup report` on a coarse run of `decks/impact_2d.toml`.
 use breakup::analysis::catalogue::{catalogue, CatalogueSettings, ParticleCloud};
 use breakup::analysis::report::{write_report, ReportOptions};
 use breakup::analysis::sbm::{self, Collision};
@@ -249,17 +249,18 @@ fn close(what: &str, got: f64, want: f64) {
 
 #[test]
 fn sbm_matches_the_reference_samples() {
-    // breakup.nasa_sbm.samples.catastrophic_1000kg: M = 1000 kg.
+    // Catastrophic collision, M = 1000 kg: N(>Lc) = 0.1 M^0.75 Lc^-1.71 (Johnson et al. 2001).
     let c = Collision::new(999.0, 1.0, 10_000.0);
     assert!(c.catastrophic && (c.mass_m_kg - 1000.0).abs() < 1e-9);
     close("N(>10 cm), 1000 kg", c.n_greater(0.1), 912.0);
     close("N(>1 cm), 1000 kg", c.n_greater(0.01), 46774.0);
     close("N(>1 mm), 1000 kg", c.n_greater(0.001), 2398833.0);
-    // explosion_S1.
+    // Explosion with S = 1: N(>Lc) = 6 S Lc^-1.6.
     close("explosion N(>10 cm)", sbm::n_explosion(1.0, 0.1), 238.9);
     close("explosion N(>1 cm)", sbm::n_explosion(1.0, 0.01), 9509.0);
     close("explosion N(>1 mm)", sbm::n_explosion(1.0, 0.001), 378574.0);
-    // experiments.debrisat (+ .projectile): M = 56.57 kg ⇒ N(Lc ≥ 2 mm) ≈ 85051, EMR ≈ 235 J/g.
+    // DebriSat (NASA NTRS 20190033496; 56 kg target, 570 g at 6.8 km/s): M = 56.57 kg
+    // ⇒ N(Lc ≥ 2 mm) ≈ 85051, EMR ≈ 235 J/g.
     let d = Collision::new(56.0, 0.570, 6800.0);
     println!("DebriSat EMR {:.1} J/g", d.energy_to_mass_j_per_g);
     assert!(d.catastrophic && (d.energy_to_mass_j_per_g - 235.0).abs() < 1.0);

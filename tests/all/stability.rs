@@ -111,7 +111,7 @@ fn johnson_cook_damage_grows_where_the_steel_yields_and_stays_bounded() {
     let text = deck(3.0, 0.25)
         .replace(
             "[materials.steel]\nbase = \"steel_4340\"\nstrength = { model = \"elastic_plastic\" }",
-            "[materials.steel]\nbase = \"steel_4340\"\nstrength = { model = \"elastic_plastic\" }\n# ../shared/references/materials.toml [materials.steel_4340.johnson_cook_damage]\ndamage = { model = \"johnson_cook\", d1 = 0.05, d2 = 3.44, d3 = -2.12, d4 = 0.002, d5 = 0.61 }",
+            "[materials.steel]\nbase = \"steel_4340\"\nstrength = { model = \"elastic_plastic\" }\n# 4340 steel: Uintah JohnsonCookDamage4340Steel.xml\ndamage = { model = \"johnson_cook\", d1 = 0.05, d2 = 3.44, d3 = -2.12, d4 = 0.002, d5 = 0.61 }",
         )
         .replace("base = \"al6061_t6\"", "base = \"steel_4340\"");
     assert!(text.contains("johnson_cook"));

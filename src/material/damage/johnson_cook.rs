@@ -1,7 +1,7 @@
 //! Johnson & Cook (1985) failure: D grows by Δε_p / ε_f with
 //! ε_f = (D1 + D2 exp(D3 σ*)) (1 + D4 ln(ε̇/ε̇0)) (1 + D5 T*), σ* = σ_m / σ_eq = −p / √(3 J2),
-//! T* the homologous temperature (constants for 4340 steel in
-//! `../shared/references/materials.toml [materials.steel_4340.johnson_cook_damage]`).
+//! T* the homologous temperature (Johnson & Cook 1985; constants for 4340 steel in Uintah
+//! `JohnsonCookDamage4340Steel.xml`: D1 = 0.05, D2 = 3.44, D3 = −2.12, D4 = 0.002, D5 = 0.61).
 
 use serde::{Deserialize, Serialize};
 
@@ -48,7 +48,7 @@ mod tests {
 
     #[test]
     fn failure_strain_follows_the_johnson_cook_formula() {
-        // 4340 steel (Uintah JohnsonCookDamage4340Steel.xml via ../shared/references).
+        // 4340 steel (Uintah JohnsonCookDamage4340Steel.xml).
         let d = JohnsonCookDamage {
             d1: 0.05,
             d2: 3.44,

@@ -183,7 +183,7 @@ mod tests {
     use super::super::Eos;
     use super::*;
 
-    /// Spheral's aluminium (../shared/references/materials.toml [tillotson.aluminum]).
+    /// Spheral's aluminium (LLNL/spheral `src/SolidMaterial/MaterialPropertiesLib.py`, SI).
     fn aluminium() -> Tillotson {
         Tillotson {
             rho0: 2700.0,
@@ -199,7 +199,8 @@ mod tests {
         }
     }
 
-    /// Benz & Asphaug basalt ([tillotson.basalt]).
+    /// Benz & Asphaug (1999) basalt, as in christophmschaefer/miluphcuda
+    /// `examples/impact/material.cfg`.
     fn basalt() -> Tillotson {
         Tillotson {
             rho0: 2700.0,

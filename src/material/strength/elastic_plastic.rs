@@ -1,6 +1,7 @@
 //! Elastic–perfectly-plastic strength with the von Mises criterion (the MAGI paper's model;
 //! Wilkins 1964), optionally with linear isotropic hardening Y = Y0 + H ε_p (the bilinear
-//! Taylor-bar copper of `../shared/references/experiments.toml [experiments.taylor.copper_bilinear_227]`,
+//! Taylor-bar copper of the Ansys Taylor-bar benchmark, `tecmetalbarprobdesc.html`, with the
+//! material of Xiangyu-Hu/SPHinXsys `taylor_bar.h`: Y0 = 0.4 GPa, E_t = 0.1 GPa;
 //! H = E E_t / (E − E_t)).
 
 use super::{check, required, StrengthParams, YieldLaw};

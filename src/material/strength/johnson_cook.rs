@@ -1,7 +1,10 @@
 //! Johnson & Cook (1983) flow stress:
 //! Y = (A + B ε_p^n) (1 + C ln(ε̇/ε̇0)) (1 − T*^m), T* = (T − T_room)/(T_melt − T_room),
-//! with T = T_room + e/c_p from the specific internal energy. Constants per material in
-//! `../shared/references/materials.toml` (`[materials.*.johnson_cook]`).
+//! with T = T_room + e/c_p from the specific internal energy (Johnson & Cook 1983). Constants
+//! per material come from the deck or the library entry, e.g. OFHC copper A = 90 MPa, B = 292 MPa,
+//! n = 0.31, C = 0.025, m = 1.09 (Uintah `JohnsonCookPlasticOFHCCopper.xml`; Johnson & Cook
+//! 1983) and 4340 steel A = 792 MPa, B = 510 MPa, n = 0.26, C = 0.014, m = 1.03
+//! (ijd2104/ShearBands `get_parameters.m`).
 
 use super::{check, required, StrengthParams, YieldLaw};
 use crate::material::{Material, MaterialError};

@@ -1,6 +1,6 @@
 //! `elastic_plastic_piston`: 1D piston at up = 100 m/s into 2024-like aluminium, against LANL
 //! ExactPack's elastic–plastic piston (Lieberman et al. 2019;
-//! ../shared/references/verification.toml [verification.ep_piston], hypoelastic values since
+//! lanl/ExactPack `exactpack/solvers/ep_piston/ep_piston.py`, hypoelastic values since
 //! the solver evolves S with a rate law).
 //!
 //! Metrics in the right plate (in its rest frame, which moves at −100 m/s): the elastic precursor

@@ -1,7 +1,6 @@
 //! `flyer_plate`: 1D symmetric plate impact with the Mie–Grüneisen EOS, against the
 //! Rankine–Hugoniot state of the same linear Us–up Hugoniot
-//! (../shared/references/verification.toml [verification.flyer_plate_symmetric_1kmps] and
-//! [..._6p7kmps]; Meyers 1994, Dynamic Behavior of Materials, ch. 4).
+//! (symmetric impacts at 1 and 6.7 km/s; Meyers 1994, Dynamic Behavior of Materials, ch. 4).
 //!
 //! Two 1 cm plates of one material meet at x = 0 with velocities ±V/2, so the contact is at rest
 //! and up = V/2. Metrics, in the right plate: the shock speed Us from the half-pressure crossing

@@ -1,5 +1,5 @@
 //! `noh`: 1D planar Noh (1987) problem, γ = 5/3, t = 0.6, against the exact solution
-//! (../shared/references/verification.toml [verification.noh], from LANL ExactPack).
+//! (Noh 1987, J. Comput. Phys. 72; as in lanl/ExactPack `exactpack/solvers/noh/noh1.py`).
 //!
 //! Set-up: cold gas (ρ0 = 1, e = 0) on [−1, 1] streaming at |u0| = 1 towards x = 0 from both
 //! sides, which is the reflecting-wall problem by symmetry. The shock stands at

@@ -1,5 +1,5 @@
 //! `oscillating_plate`: 2D cantilever plate in its first bending mode (Gray, Monaghan & Swift
-//! 2001; ../shared/references/verification.toml [verification.oscillating_plate]).
+//! 2001; set-up of pypr/pysph `pysph/examples/solid_mech/oscillating_plate.py`).
 //!
 //! The plate gets the mode's velocity profile v_y(x) = V_f c0 F(x)/F(L) with
 //! F(x) = (cos kL + cosh kL)(cosh kx − cos kx) + (sin kL − sinh kL)(sinh kx − sin kx),

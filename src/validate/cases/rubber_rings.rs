@@ -1,5 +1,5 @@
 //! `rubber_rings`: two elastic rings colliding at 2 × 0.059 c0 (Gray, Monaghan & Swift 2001;
-//! ../shared/references/verification.toml [verification.rubber_rings]).
+//! set-up of pypr/pysph `pysph/examples/solid_mech/rings.py`, c0 = √(K/ρ0)).
 //!
 //! The rings are two bodies in frictionless contact (`sph.body_contact`, `sph::solid`): with the
 //! continuum treatment the contact line carried tension, the rings stuck at Δx = 1 mm and two

@@ -1,5 +1,5 @@
 //! `sedov`: 2D cylindrical Sedov–Taylor blast, γ = 1.4, against the similarity solution
-//! (Sedov 1959; Kamm & Timmes 2007; ../shared/references/verification.toml [verification.sedov]).
+//! (Sedov 1959; Kamm & Timmes 2007; E0 and R as in lanl/ExactPack `exactpack/solvers/sedov`).
 //!
 //! Set-up: ρ0 = 1 cold gas on [−0.5, 0.5]², energy E = 1 per unit length deposited at the
 //! origin; t = 0.12, when R = ξ0 (E t²/ρ0)^(1/4) ≈ 0.348. Metric: the shock radius, taken as the

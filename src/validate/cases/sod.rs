@@ -1,5 +1,5 @@
 //! `sod`: Sod (1978) shock tube, γ = 1.4, t = 0.2, against the exact Riemann solution (Toro 2009
-//! ch. 4; ../shared/references/verification.toml [verification.sod]).
+//! ch. 4, test 1).
 //!
 //! Metric: L1 density error (1/L) ∫ |ρ − ρ_exact| dx over the tube [0, 1], evaluated as the
 //! particle quadrature Σ |ρ_i − ρ_exact(x_i)| m_i/ρ_i. Tolerance: at most 0.008 at the finest

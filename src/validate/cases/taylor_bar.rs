@@ -1,14 +1,15 @@
 //! `taylor_bar`: the copper Taylor impact in 3D, 227 m/s onto a rigid wall (mirror symmetry),
-//! against the final length of ../shared/references/experiments.toml
-//! [experiments.taylor.copper_bilinear_227] (21.4 mm, marked unverified there: the nearest we
-//! have to a measured value for this bilinear copper); the final foot radius is reported.
+//! against the final length of the Ansys Taylor-bar benchmark (`tecmetalbarprobdesc.html`,
+//! `tecmetalbarresults.html`; material of Xiangyu-Hu/SPHinXsys `taylor_bar.h`): 21.4 mm, an
+//! unverified recollection, the nearest we have to a measured value for this bilinear copper.
+//! The final foot radius is reported.
 //!
 //! Lengths are lattice extents: (max z − min z) + Δx of the rod's particles, so the initial
 //! rod measures exactly L0. Tolerance 3 % at the finest resolution (coarser rows report).
 //!
-//! Also the 2D plane-strain bar of PySPH's examples
-//! ([experiments.taylor.pysph_2d], `validation/taylor_bar/pysph_2d.toml`): its final length and
-//! foot half-width are reported (no reference value exists), at the reference spacing and twice
+//! Also the 2D plane-strain bar of PySPH's examples (pypr/pysph
+//! `pysph/examples/solid_mech/taylor_bar.py`, `validation/taylor_bar/pysph_2d.toml`): its final
+//! length and foot half-width are reported (no reference value exists), at the reference spacing and twice
 //! and four times coarser.
 
 use super::RowBuilder;

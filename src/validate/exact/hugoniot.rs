@@ -6,9 +6,9 @@
 //! `ρ = ρ0 Us/(Us − up)`, `p = ρ0 Us up`, `e − e0 = up²/2`; eliminating `up` with
 //! `η = 1 − ρ0/ρ` gives `p_H(ρ) = ρ0 c0² η/(1 − s η)²`.
 //! Flyer-plate problems use these with continuity of pressure and particle velocity at the
-//! contact (impedance matching). Reference numbers: `verification.flyer_plate_symmetric_1kmps`
-//! and `_6p7kmps` in `../shared/references/verification.toml`, material constants from
-//! `../shared/references/materials.toml`.
+//! contact (impedance matching; Meyers 1994, ch. 4). Reference numbers: symmetric impacts at 1
+//! and 6.7 km/s computed with the Hugoniots of `data/materials.toml` (Steinberg 1996 via Uintah;
+//! Meyers 1994 via Jake-Diamond-9/shock_calculations).
 
 use super::{require_finite, require_positive, ExactError};
 
@@ -154,13 +154,13 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    /// `materials.al2024_t4.mie_gruneisen` (Steinberg 1996).
+    /// Al 2024-T4 (Steinberg 1996, via Uintah `SCG_Aluminum2024-T4.xml`).
     const AL2024: LinearHugoniot = LinearHugoniot {
         rho0: 2785.0,
         c0: 5328.0,
         s: 1.338,
     };
-    /// `materials.tantalum.mie_gruneisen` (LLNL/spheral PlateImpact-1d).
+    /// Tantalum (LLNL/spheral `tests/functional/Strength/PlateImpact/PlateImpact-1d.py`).
     const TA: LinearHugoniot = LinearHugoniot {
         rho0: 16690.0,
         c0: 3410.0,
@@ -181,7 +181,8 @@ mod tests {
         assert_relative_eq!(s.p, p, max_relative = tol);
     }
 
-    /// `verification.flyer_plate_symmetric_1kmps` / `_6p7kmps`, Al2024 to 0.1 %.
+    /// Symmetric impacts at 1 and 6.7 km/s (Rankine–Hugoniot, computed independently), Al2024
+    /// to 0.1 %.
     #[test]
     fn symmetric_al2024() {
         check("Al2024", &AL2024, 1000.0, 5997.0, 8.351e9, 1e-3);
@@ -193,7 +194,7 @@ mod tests {
         );
     }
 
-    /// The Ta entries of verification.toml (Us 4014.5 / 7437.4 m/s) imply c0 ≈ 3414 m/s, s ≈ 1.201
+    /// The independently computed Ta states (Us 4014.5 / 7437.4 m/s) imply c0 ≈ 3414 m/s, s ≈ 1.201
     /// (close to Kinslow's 3414, 1.2), not the spheral c0 = 3410 m/s used here: they differ
     /// by 0.11 % at 1 km/s, so the tolerance is 0.15 %.
     #[test]

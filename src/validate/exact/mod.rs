@@ -10,8 +10,8 @@
 //! | [`sedov`] | Sedov–Taylor point blast | Sedov 1959; Kamm & Timmes 2007, LA-UR-07-2849 |
 //! | [`hugoniot`] | Rankine–Hugoniot with a linear `Us = c0 + s up` | Rankine–Hugoniot jump conditions |
 //!
-//! Reference numbers for the tests come from `../shared/references/verification.toml`
-//! (sections `verification.sod`, `.noh`, `.sedov`, `.flyer_plate_symmetric_*`).
+//! Reference numbers for the tests: Toro (2009) for Sod, lanl/ExactPack (`noh1.py`,
+//! `sedov/__init__.py`) for Noh and Sedov, Steinberg (1996) Hugoniots for the flyer plates.
 //! All quantities are SI `f64`. No function panics on bad input: the fallible ones return
 //! [`ExactError`].
 

@@ -6,8 +6,7 @@
 //! origin at constant speed `D = |u0|(γ − 1)/2`; behind it the gas is at rest with
 //! `ρ2 = ρ0((γ+1)/(γ−1))^k`, `e2 = u0²/2`, `p2 = (γ − 1)ρ2 e2`; ahead of it the converging flow has
 //! `ρ = ρ0(1 + |u0| t/r)^(k−1)`, `u = u0`, `p = 0`, with `k = 1, 2, 3` for planar, cylindrical,
-//! spherical. These are the formulas of `verification.noh` in
-//! `../shared/references/verification.toml` (checked there against lanl/ExactPack `noh1.py`).
+//! spherical. These are the formulas of lanl/ExactPack `exactpack/solvers/noh/noh1.py`.
 
 use super::sedov::Geometry;
 use super::{require_finite, require_gamma, require_positive, ExactError, GasState};
@@ -43,7 +42,7 @@ pub fn noh_planar(x: f64, t: f64, gamma: f64, rho0: f64, u0: f64) -> GasState {
 }
 
 /// Shock position `|u0| t (γ − 1)/2` (m) of the Noh problem, the same in every geometry
-/// (Noh 1987; `verification.noh.shock_radius`).
+/// (Noh 1987; lanl/ExactPack `noh1.py`).
 pub fn noh_shock_position(t: f64, gamma: f64, u0: f64) -> f64 {
     u0.abs() * t * (gamma - 1.0) / 2.0
 }
@@ -103,7 +102,7 @@ mod tests {
 
     const GAMMA: f64 = 5.0 / 3.0;
 
-    /// `verification.noh.gamma_5_3` in ../shared/references/verification.toml.
+    /// γ = 5/3: D = 1/3, ρ2 = 4, 16, 64 and p2 = 4/3, 16/3, 64/3 (lanl/ExactPack `noh1.py`).
     #[test]
     fn planar_gamma_5_3_jumps() {
         let (rho0, u0, t) = (1.0, -1.0, 0.6);
@@ -131,7 +130,7 @@ mod tests {
         );
     }
 
-    /// Shocked density and pressure in each geometry, `verification.noh.gamma_5_3.rho2/p2`.
+    /// Shocked density and pressure in each geometry for γ = 5/3 (lanl/ExactPack `noh1.py`).
     #[test]
     fn all_geometries_gamma_5_3() {
         let geometries = [Geometry::Planar, Geometry::Cylindrical, Geometry::Spherical];

@@ -304,7 +304,7 @@ mod tests {
         GasState { rho, u, p }
     }
 
-    /// `verification.sod` in ../shared/references/verification.toml (Toro test 1).
+    /// Sod's tube, Toro (2009) ch. 4 test 1: p* = 0.303130, u* = 0.927453.
     #[test]
     fn sod_star_region_and_waves() {
         let sol = RiemannSolution::solve(gs(1.0, 0.0, 1.0), gs(0.125, 0.0, 0.1), 1.4).unwrap();

@@ -7,7 +7,7 @@
 //! `E = α ρ0 R^(ν+2)/t²` and `E = σ_ν ∫_0^R (½ρu² + p/(γ−1)) r^(ν−1) dr`, `σ = 1, 2π, 4π`.
 //! So `E` is the energy per unit area of the half space `x > 0` (planar; a symmetric slab
 //! `−R..R` holds `2E`), per unit length (cylindrical), or the total energy (spherical): the
-//! convention of ExactPack and of `verification.sedov` in `../shared/references/verification.toml`.
+//! convention of lanl/ExactPack (`exactpack/solvers/sedov/__init__.py`).
 //!
 //! Behind the shock the flow is given by Kamm & Timmes' closed-form parametric solution of the
 //! standard case (uniform ambient density, `ω = 0`, eqs. 29–47 there) in the parameter
@@ -22,9 +22,9 @@
 //! ~1e-15 (tested). For γ = 1.4 the kinetic integrals match Kamm & Timmes' Table 4 to 7 digits,
 //! but the thermal integral `I2` is 0.1759116 / 0.0495670 / 0.0211651 (planar / cylindrical /
 //! spherical) against their 0.175834 / 0.0495650 / 0.0211647, whose integrand is singular at
-//! `V0` in their variable. Hence our planar `ξ0 = 1.228965` is 1.2e-4 below the 1.229113 of
-//! `verification.sedov` (derived from that table); the cylindrical and spherical values agree
-//! to 1e-5.
+//! `V0` in their variable. Hence our planar `ξ0 = 1.228965` is 1.2e-4 below the 1.229113
+//! derived from ExactPack's E0 and R(1) (taken from that table); the cylindrical and spherical
+//! values agree to 1e-5.
 
 use super::{gauss_kronrod, require_gamma, require_positive, ExactError, GasState};
 
@@ -324,7 +324,8 @@ mod tests {
     use Geometry::{Cylindrical, Planar, Spherical};
 
     const ALL: [Geometry; 3] = [Planar, Cylindrical, Spherical];
-    /// `verification.sedov` in ../shared/references/verification.toml (γ = 1.4, ρ0 = 1).
+    /// γ = 1.4, ρ0 = 1: E0 and R(t = 1) of lanl/ExactPack `exactpack/solvers/sedov/__init__.py`;
+    /// ξ0 = R(1) (ρ0/E0)^(1/(k+2)) derived from them (k = 1, 2, 3).
     const XI0: [f64; 3] = [1.229113, 1.004030, 1.032777];
     const E0: [f64; 3] = [0.0673185, 0.311357, 0.851072];
     const R_T1: [f64; 3] = [0.5, 0.75, 1.0];

@@ -1,8 +1,9 @@
 //! `magi_figure3` … `magi_figure6` (`breakup validate magi` runs the group): the four impact
-//! calculations of the MAGI paper (Libersky, Allahdadi & Carney; `../shared/seed`,
-//! Figures 3–6) run from their shipped decks (`decks/magi_figure*.toml`, embedded) and checked
-//! against what the paper says of them; `validation/magi/README.md` holds the frames beside the
-//! paper's frame times and the table of checks.
+//! calculations of the MAGI paper (Libersky, Allahdadi & Carney, "Simulating Hypervelocity
+//! Impact Effects on Structures Using the Smoothed Particle Hydrodynamics Code MAGI", Figures
+//! 3–6) run from their shipped decks (`decks/magi_figure*.toml`, embedded) and checked against
+//! what the paper says of them; `validation/magi/README.md` holds the frames beside the paper's
+//! frame times and the table of checks.
 //!
 //! Every figure reports, from its own run: whether it reached its end time (a NaN, a
 //! non-physical state or a time-step collapse stops the run early and fails this row), the
