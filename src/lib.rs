@@ -1,26 +1,17 @@
 //! # breakup
 //!
-//! Satellite breakup under hypervelocity impact (architecture: `docs/architecture.md`). The SPH
-//! solver for fluids and solids, decks, outputs, debris reports and verification; the rigid
-//! world and the URDF satellite, coupled to SPH by the wake rule (a dormant satellite component
-//! becomes SPH where it is hit, attached to its rigid remainder through boundary particles); the
-//! handover of debris both ways (isolated, rigidly moving fragments freeze into rapier bodies and
-//! wake back into SPH before a fast contact; rigid-only, event-driven time in between) with its
-//! conservation ledger.
+//! Satellite breakup under hypervelocity impact. The SPH solver for fluids and solids, decks,
+//! outputs, debris reports and verification; the rigid world and the URDF satellite, coupled to
+//! SPH by the wake rule (a dormant satellite component becomes SPH where it is hit, attached to
+//! its rigid remainder through boundary particles); the handover of debris both ways (isolated,
+//! rigidly moving fragments freeze into rapier bodies and wake back into SPH before a fast
+//! contact; rigid-only, event-driven time in between) with its conservation ledger.
 //!
-//! ```text
-//! decks/*.toml ──> deck::load ──> deck::Scene ──> sim::Simulation<D> ──step──> driver ──> io (snapshots.h5 + .xdmf, checkpoint.h5,
-//!                   (units, schema,   (materials,     (sph: particles, kernel,              series.csv, summary.json, frames/*.png)
-//!                    DeckError)        lattices)        neighbours, equations, stress, dt, KDK)
-//! snapshots.h5 ──> analysis::report (coupling::fragments → catalogue → distributions + sbm) ──> report.json, debris.csv, plots/
-//! satellites/*.urdf ──> rigid::satellite ──> rigid::RigidWorld (rapier3d-f64)
-//! matrix.toml ──> sweep::Matrix (deck::set_key per case) ──> sweep::run_sweep (driver + report per case)
-//!                                                        ──> sweep.csv, sweep.json, plots/
-//! deck [satellite] ──> coupling::SatelliteCoupling: wake (rigid → SPH patch) + boundary wrench
-//!                      (SPH forces → body impulse), rigid world stepped with the SPH dt
-//! deck [handover]  ──> coupling::Handover: freeze (fragment → rapier body + stored particles),
-//!                      wake (stored particles → SPH), rigid-only steps, ledger.csv
-//! ```
+//! `docs/architecture.md` draws the data flow (deck → scene → simulation → driver → outputs,
+//! snapshots → reports, matrix decks → sweeps), the module map with what each module owns and
+//! knows nothing of, the three kinds of matter (active, frozen, dormant), freeze and wake, time
+//! and the outputs of a run, as built; `tests/all/architecture.rs` checks its module map
+//! against `src/`. In short:
 //!
 //! - [`units`]: "7 km/s", "0.5 cm", "20 us" → SI `f64`, dimension-checked.
 //! - [`material`]: `Material` = density + EOS + optional strength; EOS models Mie–Grüneisen

@@ -16,8 +16,8 @@ pub use kernel::Kernel;
 
 /// The shortest range a cheap per-particle pass (a kick, an EOS call, a stress update) is split
 /// at across threads: below it the pass runs on the calling thread, since waking another thread
-/// costs about as much as a few thousand such particles (measured on MAGI Figure 5, 3,819
-/// particles: two threads were no faster than one while every pass was split). Pair loops and
+/// costs about as much as a few thousand such particles (two threads were no faster than one
+/// on MAGI Figure 5 while every pass was split: `validation/magi/README.md`). Pair loops and
 /// the neighbour search split by their own chunks.
 pub const PAR_MIN_LEN: usize = 4096;
 pub use particles::{Particles, Vector};

@@ -11,8 +11,8 @@
 //!   stress acts through its own correction, so the pair force stays antisymmetric and momentum
 //!   is conserved to round-off. Correcting the momentum equation as well as L matters where the
 //!   kernel is truncated: uncorrected, the outer rows of a bent plate pass on only a fraction of
-//!   their axial stress gradient, and the plate is too soft (oscillating-plate period +13 % at
-//!   H/Δx = 10 with L alone corrected, +8 % with both).
+//!   their axial stress gradient, and the plate is too soft (its period too long; the errors
+//!   with L alone corrected and with both: `validation/oscillating_plate/README.md`).
 //! - Energy: de_i/dt = −Σ_j m_j v_ij · (σ_i/ρ_i²) ∇̃_i W_ij + ½ Σ_j m_j Π_ij v_ij · ∇_i W_ij
 //!   − ½ Σ_j m_j f_ij^n v_ij · (R_i + R_j) ∇_i W_ij, which conserves total energy exactly with
 //!   the momentum equation above (for σ = −pI and B = I it is the paper's eq. 8).

@@ -11,9 +11,9 @@
 //!   α c dominates, i.e. in every solid at rest; a deck sets it with
 //!   `[simulation] viscosity_dt_coefficient`. The default stays 1.2: with 0.6 and the mass form
 //!   at material interfaces the liquid of MAGI Figure 5 ran away (a CCl4 particle in tension at
-//!   ρ → 0), and `magi_figure6.toml` runs through with 28 % fewer steps but an energy error of
-//!   1.2e-4 instead of 2.8e-5. With the volume form the Figure 5 decks run with 0.6 (26 % fewer
-//!   steps, energy error 1.0e-5 instead of 3.4e-6);
+//!   ρ → 0), and Figure 6 takes fewer steps at a larger energy error. The Figure 5 decks, with
+//!   the volume form, set 0.6 (steps and energy errors of both: `validation/magi/README.md`,
+//!   "Speed, third pass");
 //! - `acceleration`: C_a √(h_i / |a_i|);
 //!
 //! and two that are not particle votes: `growth` (dt may grow by at most a factor per step) and

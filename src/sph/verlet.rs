@@ -9,9 +9,9 @@
 //! on the same grid would, and the particles are neither sorted again nor moved in memory.
 //! Any change of the particle set (ids, order or count: freeze, wake, fracture) rebuilds.
 //!
-//! The skin is [`SKIN`] × h_max. In MAGI Figure 5 (2 km/s pellet, h = 1.27 mm) the list is
-//! rebuilt every six steps, and the search and the sort, 30 % of a step when done every step,
-//! fall to a filter over 1.96× the exact pairs. Loops that skip pairs beyond the support
+//! The skin is [`SKIN`] × h_max. While particles move slowly against the skin the list lives
+//! several steps, and the search and the sort give way to a filter over (2.8/2)^D × the exact
+//! pairs (rebuild counts and stage times of MAGI Figures 3 and 5: `validation/magi/README.md`). Loops that skip pairs beyond the support
 //! themselves (the solid loop, [`super::solid::solid_forces`]) take the candidates as they are
 //! ([`VerletList::candidates`]); the gather loops take the exact list.
 
@@ -22,8 +22,8 @@ use rayon::prelude::*;
 /// The skin as a fraction of the largest smoothing length: 0.8 h is two fifths of the support,
 /// so the candidates are (2.8/2)^D times the exact pairs (1.96 in 2D, 2.74 in 3D). The solid
 /// loop filters them branch-free at about a nanosecond each, so a wide skin costs little and
-/// halves the rebuilds of 0.4 h (Figure 5: 3,314 builds in 20,132 steps instead of 6,590;
-/// Figure 3: 628 in 1,828 instead of 1,115; neighbour stage −40 %).
+/// about halves the rebuilds of 0.4 h (measured on MAGI Figures 3 and 5:
+/// `validation/magi/README.md`, "Speed, third pass").
 pub const SKIN: f64 = 0.8;
 
 /// The candidates of a Verlet list and what they were built for.

@@ -1,3 +1,4 @@
+mod architecture;
 mod conservation;
 mod debris;
 mod decks;
