@@ -1,9 +1,9 @@
 //! Stability sweep of the integrator with strength: an aluminium plate struck by a steel disk in
 //! 2D over 0.5–10 km/s and three resolutions, for a short time. Every run must end without a
 //! non-physical state (NaN, ρ ≤ 0: the solver stops with `SimError::NonPhysical`) and without a
-//! time-step collapse (dt below 1e-4 of its first value: `SimError::TimestepCollapse`); each
-//! run's energy error is printed. The default test runs a reduced sweep; the full one is ignored
-//! (`cargo test --release -- --ignored stability`).
+//! time-step collapse (dt below 1e-4 of its first value: `SimError::TimestepCollapse`), and
+//! with its total energy conserved to [`ENERGY_BOUND`]. The default test runs a reduced sweep;
+//! the full one is ignored (`cargo test --release -- --ignored stability`).
 use breakup::driver::{run_scene, RunOptions};
 use std::path::Path;
 
@@ -41,6 +41,14 @@ shape = {{ type = "box", min = ["-1 cm", "-2 mm"], max = ["1 cm", 0] }}
     )
 }
 
+/// Largest relative error of the total energy (kinetic + internal) at the end of a run. The
+/// pair forms of momentum and energy (with viscosity, artificial stress and the deviatoric
+/// stress power) conserve total energy exactly in the semi-discrete equations, so what remains
+/// is the KDK integrator's second-order error over a few hundred steps, an order of magnitude
+/// under this bound at 10 km/s (`validation/stability/README.md`). A missing heating term would
+/// turn a share of the impact's kinetic energy into an error of order 1e-2 at these speeds.
+const ENERGY_BOUND: f64 = 1e-4;
+
 fn sweep(speeds: &[f64], spacings: &[f64]) {
     let mut failures = Vec::new();
     for &dx in spacings {
@@ -50,13 +58,22 @@ fn sweep(speeds: &[f64], spacings: &[f64]) {
             let d = breakup::deck::from_value(path, value).unwrap();
             let scene = breakup::deck::build_scene(path, d).unwrap();
             match run_scene::<2>(&scene, &RunOptions::default()) {
-                Ok((s, _)) => println!(
-                    "v = {v:>4} km/s, dx = {dx} mm: {} particles, {} steps, energy error {:+.3e}, dt_min {:.3e} s",
-                    s.particles,
-                    s.steps,
-                    s.energy_rel_error,
-                    s.dt_min.map_or(f64::NAN, |m| m.dt_s)
-                ),
+                Ok((s, _)) => {
+                    println!(
+                        "v = {v:>4} km/s, dx = {dx} mm: {} particles, {} steps, energy error {:+.3e}, dt_min {:.3e} s",
+                        s.particles,
+                        s.steps,
+                        s.energy_rel_error,
+                        s.dt_min.map_or(f64::NAN, |m| m.dt_s)
+                    );
+                    let conserved = s.energy_rel_error.abs() <= ENERGY_BOUND;
+                    if !conserved {
+                        failures.push(format!(
+                            "{v} km/s, {dx} mm: energy error {:e} beyond {ENERGY_BOUND:e}",
+                            s.energy_rel_error
+                        ));
+                    }
+                }
                 Err(e) => {
                     println!("v = {v} km/s, dx = {dx} mm: FAILED: {e}");
                     failures.push(format!("{v} km/s, {dx} mm: {e}"));

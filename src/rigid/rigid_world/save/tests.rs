@@ -2,7 +2,6 @@ use super::*;
 use crate::rigid::{BodyDesc, BodyKind, ColliderDesc, JointDesc, JointKind};
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 use rapier3d_f64::math::{Pose, Vector};
-use std::time::Instant;
 
 /// A box body of half extents `h` and mass `m` at `(x, y, z)`.
 fn cube(name: &str, kind: BodyKind, at: [f64; 3], h: [f64; 3], m: f64) -> BodyDesc {
@@ -367,41 +366,56 @@ fn cloud(n: usize, spacing: f64) -> RigidWorld {
     w
 }
 
-/// Mean wall time of `f` over 5 calls, ms.
-fn ms(f: &mut dyn FnMut()) -> f64 {
-    let t = Instant::now();
-    for _ in 0..5 {
-        f();
-    }
-    t.elapsed().as_secs_f64() / 5.0 * 1e3
-}
+/// Saved bytes per body (pose, velocities, forces, mass properties, collider and its
+/// broad-phase leaf: about a hundred f64) and per contact pair (a manifold of up to four
+/// points with local frames and warm-start impulses) that a 500-body save stays under (the
+/// sizes written: `validation/rigid/README.md`), so a save that grows by a field per contact
+/// point, or carries a per-step workspace, breaks the bound.
+const BYTES_PER_BODY: f64 = 2000.0;
+const BYTES_PER_PAIR: f64 = 2000.0;
 
-/// Size and time figures (printed with `--nocapture`, not asserted): postcard against JSON for
-/// a packed lattice (every neighbour in contact) and a loose cloud (no contacts).
+/// A 500-body world, packed (every neighbour in contact: about ten contact pairs per body) and
+/// loose (no contacts): the save is compact (under the bound above, and under half the JSON of
+/// the same state, which spells every number in decimal and every field by name), and restores
+/// exactly: saving the restored world gives the same bytes, and it steps bit for bit like the
+/// original.
 #[test]
-fn save_size_and_time_of_a_500_body_world() {
+fn a_500_body_world_saves_compactly_and_restores_exactly() {
     for (what, spacing) in [("packed", 0.19), ("loose", 0.5)] {
-        let w = cloud(500, spacing);
+        let mut w = cloud(500, spacing);
         let pairs = w.narrow_phase.contact_pairs().count();
-        let mut bytes = Vec::new();
-        let save = ms(&mut || bytes = w.save().unwrap());
-        let restore = ms(&mut || drop(RigidWorld::restore(&bytes).unwrap()));
+        let bytes = w.save().unwrap();
+        let json = serde_json::to_string(&w.state_ref()).unwrap();
         let narrow = postcard::to_stdvec(&w.narrow_phase).unwrap().len();
         println!(
-            "500 bodies {what} ({pairs} contact pairs), postcard: {:.2} MB ({:.1} kB/body, narrow \
-             phase {:.0} %), save {save:.1} ms, restore {restore:.1} ms",
+            "500 bodies {what} ({pairs} contact pairs): postcard {:.2} MB (narrow phase {:.0} %), \
+             JSON {:.2} MB",
             bytes.len() as f64 / 1e6,
-            bytes.len() as f64 / 500e3,
-            100.0 * narrow as f64 / bytes.len() as f64
-        );
-        let state = w.state_ref();
-        let mut json = String::new();
-        let save = ms(&mut || json = serde_json::to_string(&state).unwrap());
-        let restore = ms(&mut || drop(serde_json::from_str::<State>(&json).unwrap()));
-        println!(
-            "500 bodies {what}, JSON: {:.2} MB, save {save:.1} ms, restore {restore:.1} ms",
+            100.0 * narrow as f64 / bytes.len() as f64,
             json.len() as f64 / 1e6
         );
+        let bound = 500.0 * BYTES_PER_BODY + pairs as f64 * BYTES_PER_PAIR;
+        assert!(
+            (bytes.len() as f64) < bound,
+            "{what}: {} bytes, bound {bound}",
+            bytes.len()
+        );
+        assert!(
+            2 * bytes.len() < json.len(),
+            "{what}: postcard against JSON"
+        );
+        if what == "packed" {
+            assert!(
+                pairs > 2000,
+                "the packed lattice is in contact: {pairs} pairs"
+            );
+        }
+        let mut restored = RigidWorld::restore(&bytes).unwrap();
+        assert!(restored.save().unwrap() == bytes, "{what}: save ∘ restore");
+        assert!(bits(&restored) == bits(&w), "{what}: state restored");
+        w.step(1e-3);
+        restored.step(1e-3);
+        assert!(bits(&restored) == bits(&w), "{what}: next step differs");
     }
 }
 

@@ -18,7 +18,7 @@
 //!   relative speed of the fastest other piece of at least [`PLUG_MIN_FRAC`] (NaN when the plate
 //!   is one piece), and both rows fail.
 //!
-//! Paper's CPU time: 2 hours on the CRAY-2. The target for this deck, under 30 s on
+//! Paper's CPU time: 2 hours on the CRAY-2. The project's target for this deck, under 30 s on
 //! 2 cores, is reported as its own row.
 
 use super::{resolution, run_sampled, scene, tag_by_initial, MOTION_SPEED};
@@ -37,7 +37,7 @@ pub const AL_TORN_MIN: f64 = 0.05;
 pub const PLUG_MIN_FRAC: f64 = 0.01;
 /// Paper's CPU time, s.
 pub const PAPER_CPU_S: f64 = 7200.0;
-/// The wall-time target on 2 cores, s.
+/// The project's wall-time target on 2 cores, s.
 pub const WALL_TARGET_S: f64 = 30.0;
 /// Quick runs: the deck's spacing (at × 2 the aluminium plate is one particle thick and its
 /// particles run into the steel plate's: the time step collapses at 61 µs), to 20 µs.
