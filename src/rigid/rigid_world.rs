@@ -508,9 +508,9 @@ fn reaction(imp: &[f64; 6], dt: f64) -> (f64, f64) {
 /// World inertia tensor (or its inverse) of a body at rotation `q`.
 /// Mass properties with the inertia tensor `inertia` (body frame, about `com`), its principal
 /// frame found here. parry's `MassProperties::with_inertia_matrix` returns a wrong principal
-/// frame for some tensors with products of inertia (measured: a 2D fragment's tensor with
-/// I_xy ≠ 0 came back with I_zz = 1.80e-11 for 2.21e-11, the z eigenvalue swapped with an
-/// in-plane one; test `explicit_inertia_is_kept`): the eigenvectors of nalgebra's symmetric
+/// frame for some tensors with products of inertia (a 2D fragment's tensor with I_xy ≠ 0 came
+/// back with the z eigenvalue swapped with an in-plane one: `validation/handover/README.md`;
+/// test `explicit_inertia_is_kept`): the eigenvectors of nalgebra's symmetric
 /// eigen-decomposition, made a proper rotation (det +1), give the frame instead.
 pub fn mass_properties(com: Vector, mass: f64, inertia: &nalgebra::Matrix3<f64>) -> MassProperties {
     let eig = nalgebra::SymmetricEigen::new(*inertia);

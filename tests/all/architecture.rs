@@ -1,6 +1,7 @@
-//! `docs/architecture.md` stays true to the code: every module its module map names exists under
-//! `src/` (declared by its parent, with its file), and every top-level module `src/lib.rs`
-//! declares is named in the map.
+//! The repository explains itself: `docs/architecture.md` stays true to the code (every module
+//! its module map names exists under `src/`, declared by its parent, with its file, and every
+//! top-level module `src/lib.rs` declares is named in the map), and no file points at a
+//! directory outside the repository that a clone does not have.
 use std::fs;
 use std::path::Path;
 
@@ -150,5 +151,46 @@ fn a_wrong_module_map_is_caught() {
     assert!(
         has("declares `units`") && has("declares `sim`"),
         "{found:?}"
+    );
+}
+
+/// Files under `dir` (skipping build and run outputs and anything over 4 MB), recursively.
+fn repository_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let path = e.path();
+        let name = e.file_name();
+        if path.is_dir() {
+            if !matches!(name.to_str(), Some(".git" | "target" | "runs" | "sweeps")) {
+                repository_files(&path, out);
+            }
+        } else if e.metadata().is_ok_and(|m| m.len() < 4 << 20) {
+            out.push(path);
+        }
+    }
+}
+
+#[test]
+fn no_file_points_outside_the_repository() {
+    // The design notes and references this project grew from sit beside it, not in it: a
+    // file cites the original publication or repository instead of that directory.
+    let outside = concat!("..", "/shared").as_bytes();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    repository_files(root, &mut files);
+    assert!(
+        files.iter().any(|f| f.ends_with("src/lib.rs")),
+        "walked {root:?}"
+    );
+    let hits: Vec<String> = files
+        .iter()
+        .filter(|f| fs::read(f).is_ok_and(|b| b.windows(outside.len()).any(|w| w == outside)))
+        .map(|f| f.strip_prefix(root).unwrap_or(f).display().to_string())
+        .collect();
+    assert!(
+        hits.is_empty(),
+        "files that point outside the repository: {hits:?}"
     );
 }
