@@ -20,8 +20,11 @@
 //!   ([`material::strength`]); damage models Johnson–Cook failure strain and Grady–Kipp /
 //!   Benz–Asphaug tensile fracture from seeded Weibull flaws ([`material::damage`]); the built-in library
 //!   `data/materials.toml`, a source on every entry.
+//! - [`geometry`]: shapes and axes, where a point lies in a shape, the particle lattice of a
+//!   shape; used by [`deck`] and [`coupling`] alike.
 //! - [`deck`]: the TOML schema (`decks/reference.toml` documents every key), errors naming file
-//!   and key path, shapes and particle lattices.
+//!   and key path, scene assembly (the scene's deck is read elsewhere through resolved
+//!   accessors).
 //! - [`sph`]: `Particles<D>` (structure of arrays; strength fields only when a material has
 //!   strength), kernels with support 2h, the cell list (a sparse grid of occupied cells,
 //!   particles sorted by cell, CSR neighbour lists in slot order, strips of cell layers;
@@ -37,9 +40,12 @@
 //!   time-step vote, the KDK integrator. Const generic dimension D ∈ {1,2,3}.
 //! - [`sim`]: `Simulation<D>`, the step as named stages; only what the scene needs runs (no
 //!   strength pass without a solid, no summation pass with continuity density, no viscosity
-//!   terms with α = β = 0, no h update with constant h); its scalar state for checkpoints.
-//! - [`driver`]: a run from deck to outputs, checkpoints every output / wall interval, restart,
-//!   SIGINT/SIGTERM; [`io`]: atomic writes, HDF5 snapshots (pure Rust) and checkpoints, the XDMF
+//!   terms with α = β = 0, no h update with constant h); its scalar state for checkpoints; the
+//!   typed limiter of a step ([`sim::Limiter`]: an SPH criterion or a rigid-only one).
+//! - [`driver`]: [`driver::Run`], the one step loop (start or restore, advance to a time with
+//!   an observer, write an output, checkpoint, finish with the summary), used by `breakup run`,
+//!   `breakup sweep`, the validation comparators and the tests; checkpoints every output / wall
+//!   interval, restart, SIGINT/SIGTERM; [`io`]: atomic writes, HDF5 snapshots (pure Rust) and checkpoints, the XDMF
 //!   index for ParaView, `series.csv`, PNG frames (`breakup plot`), progress.
 //! - [`coupling`]: fragments by friends-of-friends on the cell list (for the reports and the
 //!   freeze rule); the wake rule ([`coupling::wake`]: parry contact prediction, wake
@@ -89,6 +95,7 @@ pub mod cli;
 pub mod coupling;
 pub mod deck;
 pub mod driver;
+pub mod geometry;
 pub mod io;
 pub mod material;
 pub mod rigid;

@@ -230,7 +230,7 @@ fn build<const D: usize>(
     for (&id, &b) in laid.id.iter().zip(&laid.body) {
         body_of[id as usize] = b;
     }
-    let nbodies = scene.deck.bodies.len();
+    let nbodies = scene.body_count();
     let mut members = vec![Vec::new(); nbodies];
     for (i, &id) in initial.id.iter().enumerate() {
         match body_of.get(id as usize) {
@@ -265,12 +265,11 @@ fn build<const D: usize>(
         .filter(|&b| b != target && stats[b].0 > 0.0)
         .max_by(|&a, &b| ke(a).total_cmp(&ke(b)).then(b.cmp(&a)));
     let name = |b: usize| {
-        scene.deck.bodies[b]
-            .name
-            .clone()
-            .unwrap_or(format!("body{b}"))
+        scene
+            .body_name(b)
+            .map_or(format!("body{b}"), str::to_string)
     };
-    let (extrusion, extrusion_source) = match (D, scene.deck.output.extrusion) {
+    let (extrusion, extrusion_source) = match (D, scene.extrusion()) {
         (3, _) => (1.0, "none (3D)".to_string()),
         (_, Some(e)) => (e, "deck [output] extrusion".to_string()),
         (_, None) => {

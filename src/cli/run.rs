@@ -65,6 +65,7 @@ pub fn main(a: Args) -> ExitCode {
         restart: a.restart.clone(),
         stop: Some(stop),
         max_steps: a.max_steps,
+        ledger: false,
     };
     match super::with_threads(a.threads, || run_deck(&a.deck, &opts)) {
         Err(e) => {

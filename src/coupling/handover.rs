@@ -70,6 +70,7 @@
 //! 2D rotation about z is exact, so a small spinning fragment no longer sets the pace: debris
 //! crossing a metre of void costs a few rigid steps.
 
+use super::error::CouplingError;
 use super::fragments::groups_within;
 use super::freeze::{fit_rigid, fragment_collider, pad, RigidFit};
 use super::frozen::FrozenFragment;
@@ -78,7 +79,7 @@ use super::satellite_coupling::SatelliteCoupling;
 use super::toi::nearest_hit;
 use super::wake::{predict, ArrivalRule, Candidates, RigidMotion, WakeOptions};
 use crate::rigid::{BodyDesc, BodyId, BodyKind, ColliderDesc, RigidOptions, RigidWorld, Satellite};
-use crate::sim::{SimError, Simulation};
+use crate::sim::{RigidCriterion, SimError, Simulation};
 use crate::sph::timestep::DtVote;
 use crate::sph::{Particles, Vector};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
@@ -142,11 +143,47 @@ impl Default for HandoverOptions {
     }
 }
 
+/// What happened to a fragment (written as its [`name`](EventKind::name) in `summary.json`
+/// and in checkpoints).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventKind {
+    /// It froze into a rigid body of its own (rules 1–4″).
+    Freeze,
+    /// A patch held by rings froze onto its holders' bodies (rule 5).
+    AttachedFreeze,
+    /// It woke whole.
+    Wake,
+    /// A patch of it woke about a contact point; the rest froze again (**Patches**).
+    PatchWake,
+}
+
+impl EventKind {
+    /// Every kind.
+    pub const ALL: [EventKind; 4] = [
+        EventKind::Freeze,
+        EventKind::AttachedFreeze,
+        EventKind::Wake,
+        EventKind::PatchWake,
+    ];
+
+    /// Lower-case name, as in `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Freeze => "freeze",
+            EventKind::AttachedFreeze => "attached_freeze",
+            EventKind::Wake => "wake",
+            EventKind::PatchWake => "patch_wake",
+        }
+    }
+}
+
+crate::sim::limiter::serde_by_name!(EventKind, "a handover event kind");
+
 /// What happened to a fragment.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HandoverEvent {
-    /// `freeze` or `wake`.
-    pub kind: String,
+    /// Freeze or wake, and how.
+    pub kind: EventKind,
     /// Simulated time, s.
     pub time: f64,
     /// SPH steps so far.
@@ -166,14 +203,14 @@ pub struct HandoverEvent {
 impl HandoverEvent {
     /// An event of `kind` now: `body`, its `particles` and (mass, speed, closing speed).
     fn at<const D: usize>(
-        kind: &str,
+        kind: EventKind,
         sim: &Simulation<D>,
         body: usize,
         particles: usize,
         (mass, speed, closing_speed): (f64, f64, f64),
     ) -> Self {
         HandoverEvent {
-            kind: kind.into(),
+            kind,
             time: sim.time,
             step: sim.step,
             body,
@@ -213,13 +250,31 @@ pub struct HandoverStats {
     pub attached_freezes: u64,
 }
 
+/// A rigid-only step and what set it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidVote {
+    /// The step, s.
+    pub dt: f64,
+    /// What set it.
+    pub criterion: RigidCriterion,
+}
+
+impl RigidVote {
+    /// Takes `dt` with its criterion when it is shorter (`f64::min`'s result, a NaN ignored).
+    fn lower(&mut self, dt: f64, criterion: RigidCriterion) {
+        if dt < self.dt {
+            *self = RigidVote { dt, criterion };
+        }
+    }
+}
+
 /// What one call to [`Handover::step`] did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Stepped {
     /// An SPH step (with the rigid world, if any), set by this vote.
     Sph(DtVote),
-    /// A rigid-only step of this length, s.
-    Rigid(f64),
+    /// A rigid-only step.
+    Rigid(RigidVote),
     /// Frozen fragments woke; no time passed.
     Woke,
 }
@@ -379,9 +434,9 @@ impl<const D: usize> Handover<D> {
 
     /// The handover's state with its coupling's and the rigid world, as bytes for a
     /// checkpoint (postcard: every f64 bit for bit, infinities included).
-    pub fn save(&self) -> Result<Vec<u8>, String> {
+    pub fn save(&self) -> Result<Vec<u8>, CouplingError> {
         let rigid = match &self.coupling {
-            Some(c) => Some(c.world.save().map_err(|e| e.to_string())?),
+            Some(c) => Some(c.world.save()?),
             None => None,
         };
         let ck = Saved {
@@ -389,7 +444,7 @@ impl<const D: usize> Handover<D> {
             coupling: self.coupling.as_ref().map(SatelliteCoupling::state),
             rigid,
         };
-        postcard::to_allocvec(&ck).map_err(|e| e.to_string())
+        postcard::to_allocvec(&ck).map_err(CouplingError::Encode)
     }
 
     /// The handover of a checkpoint's `bytes` ([`save`](Self::save)); `coupling` is the
@@ -399,20 +454,19 @@ impl<const D: usize> Handover<D> {
         coupling: Option<SatelliteCoupling>,
         sim: &Simulation<D>,
         bytes: &[u8],
-    ) -> Result<Self, String> {
-        let ck: Saved<D> =
-            postcard::from_bytes(bytes).map_err(|e| format!("handover state unreadable: {e}"))?;
+    ) -> Result<Self, CouplingError> {
+        let ck: Saved<D> = postcard::from_bytes(bytes).map_err(CouplingError::Decode)?;
         let coupling = match (coupling, ck.coupling, ck.rigid) {
             (c, None, None) => c,
             (c, Some(state), Some(bytes)) => {
-                let world = RigidWorld::restore(&bytes).map_err(|e| e.to_string())?;
+                let world = RigidWorld::restore(&bytes)?;
                 let mut c = c.unwrap_or_else(|| {
                     bare_coupling(RigidWorld::new(RigidOptions::default()), state.options.h)
                 });
                 c.restore_state(state, world)?;
                 Some(c)
             }
-            _ => return Err("the checkpoint's coupling state and rigid world do not match".into()),
+            _ => return Err(CouplingError::Mismatch),
         };
         let mut h = Self::new(options, None, sim);
         h.coupling = coupling;
@@ -429,13 +483,41 @@ impl<const D: usize> Handover<D> {
         let Some(o) = self.options else {
             return Ok(Stepped::Woke);
         };
-        let cfl = sim.options.timestep.cfl;
-        let mut dt = t_limit - sim.time;
         let Some(c) = self.coupling.as_ref() else {
             return Ok(Stepped::Woke);
         };
+        let mut vote = RigidVote {
+            dt: t_limit - sim.time,
+            criterion: RigidCriterion::Output,
+        };
+        self.rotation_bounds(c, &o, &mut vote);
+        self.meeting_bounds(c, &o, sim.options.timestep.cfl, &mut vote);
+        let remaining = t_limit - sim.time;
+        vote.dt = vote.dt.max(f64::MIN_POSITIVE);
+        if remaining < vote.dt {
+            vote = RigidVote {
+                dt: remaining,
+                criterion: RigidCriterion::Output,
+            };
+        }
+        let dt = vote.dt;
+        let Some(c) = self.coupling.as_mut() else {
+            return Ok(Stepped::Woke);
+        };
+        let ev = c.world.step(dt);
+        c.joint_breaks.extend(ev.joint_breaks);
+        sim.advance_idle(dt, t_limit);
+        let s = &mut self.state.stats;
+        s.rigid_only_steps += 1;
+        s.rigid_only_time += dt;
+        s.largest_rigid_step = s.largest_rigid_step.max(dt);
+        Ok(Stepped::Rigid(vote))
+    }
+
+    /// Rotation bounds of a rigid-only step (module doc): `max_rotation` in 3D, and the swing
+    /// of every active body's extremities.
+    fn rotation_bounds(&self, c: &SatelliteCoupling, o: &HandoverOptions, vote: &mut RigidVote) {
         let w = &c.world;
-        // Rotation bounds (module doc): max_rotation in 3D, the swing of the extremities.
         let h_of: BTreeMap<usize, f64> = self
             .state
             .frozen
@@ -453,7 +535,7 @@ impl<const D: usize> Handover<D> {
                 continue;
             }
             if D == 3 {
-                dt = dt.min(o.max_rotation / spin);
+                vote.lower(o.max_rotation / spin, RigidCriterion::Rotation);
             }
             let com = rapier3d_f64::math::Vector::new(com.x, com.y, com.z);
             let extent = w
@@ -466,41 +548,41 @@ impl<const D: usize> Handover<D> {
                 .fold(0.0, f64::max);
             let h = h_of.get(&k).copied().unwrap_or(c.options.h);
             if extent > 0.0 && h > 0.0 {
-                dt = dt.min(h / (spin * extent));
+                vote.lower(h / (spin * extent), RigidCriterion::Swing);
             }
         }
-        // Next meeting of a frozen fragment with any body: stop short of it by its guard (a
-        // fast one wakes there; a slow contact is stepped onto by rapier in short steps).
+    }
+
+    /// Next meeting of a frozen fragment with any body: stop short of it by its guard (a fast
+    /// one wakes there; a slow contact is stepped onto by rapier in short steps).
+    fn meeting_bounds(
+        &self,
+        c: &SatelliteCoupling,
+        o: &HandoverOptions,
+        cfl: f64,
+        vote: &mut RigidVote,
+    ) {
         for f in &self.state.frozen {
             let b = BodyId(f.body);
-            let Some((vb, _)) = w.velocity(b) else {
+            let Some((vb, _)) = c.world.velocity(b) else {
                 continue;
             };
             let closing_max = vb.norm() + f.c_max;
             let dt_est = cfl * f.h_max / (f.c_max + closing_max).max(f64::MIN_POSITIVE);
             let guard = o.lookahead_steps * dt_est;
-            if let Some((t, closing, _)) = self.nearest_body_hit(b, dt, f.h_max) {
-                let step = if closing >= f.wake_speed {
-                    t - guard
+            if let Some((t, closing, _)) = self.nearest_body_hit(b, vote.dt, f.h_max) {
+                let (step, criterion) = if closing >= f.wake_speed {
+                    (t - guard, RigidCriterion::NextWake)
                 } else {
                     // Slow contact: rapier needs steps short against the approach.
-                    t.max(0.1 * f.h_max / closing.abs().max(1e-3))
+                    (
+                        t.max(0.1 * f.h_max / closing.abs().max(1e-3)),
+                        RigidCriterion::SlowContact,
+                    )
                 };
-                dt = dt.min(step.max(dt_est));
+                vote.lower(step.max(dt_est), criterion);
             }
         }
-        let dt = dt.max(f64::MIN_POSITIVE).min(t_limit - sim.time);
-        let Some(c) = self.coupling.as_mut() else {
-            return Ok(Stepped::Woke);
-        };
-        let ev = c.world.step(dt);
-        c.joint_breaks.extend(ev.joint_breaks);
-        sim.advance_idle(dt, t_limit);
-        let s = &mut self.state.stats;
-        s.rigid_only_steps += 1;
-        s.rigid_only_time += dt;
-        s.largest_rigid_step = s.largest_rigid_step.max(dt);
-        Ok(Stepped::Rigid(dt))
     }
 
     /// Particles in frozen fragments.

@@ -13,6 +13,7 @@
 //!   debris and event-driven rigid-only time; [`ledger`]: the conservation ledger.
 
 pub mod boundary;
+pub mod error;
 pub mod fragments;
 pub mod freeze;
 pub mod frozen;
@@ -23,9 +24,10 @@ pub mod toi;
 pub mod wake;
 
 pub use boundary::BoundarySet;
+pub use error::CouplingError;
 pub use fragments::{
     find_fragments, find_fragments_naive, FragmentError, FragmentOptions, Fragments,
 };
-pub use handover::{Handover, HandoverOptions, Stepped};
+pub use handover::{EventKind, Handover, HandoverOptions, RigidVote, Stepped};
 pub use satellite_coupling::{CouplingLink, LinkWake, SatelliteCoupling, WakeEvent};
 pub use wake::{yield_wake_speed, WakeOptions};

@@ -30,10 +30,10 @@
 //! bodies, so it handles rigid–rigid contacts and SPH matter below the wake speed passes.
 
 use super::boundary::BoundarySet;
+use super::error::CouplingError;
 use super::wake::{
     patch_points, predict, ArrivalRule, Candidates, LatticeShape, RigidMotion, WakeOptions,
 };
-use crate::io::snapshot::FieldData;
 use crate::rigid::{BodyId, JointBreak, RigidWorld, Satellite};
 use crate::sim::{SimError, Simulation};
 use crate::sph::particles::NewParticle;
@@ -215,13 +215,16 @@ impl SatelliteCoupling {
 
     /// Puts back a checkpoint's state and rigid world into a coupling rebuilt from the deck;
     /// an error when the component count does not match.
-    pub fn restore_state(&mut self, s: CouplingState, world: RigidWorld) -> Result<(), String> {
+    pub fn restore_state(
+        &mut self,
+        s: CouplingState,
+        world: RigidWorld,
+    ) -> Result<(), CouplingError> {
         if s.links.len() != self.links.len() {
-            return Err(format!(
-                "the checkpoint has {} satellite components, the deck {}",
-                s.links.len(),
-                self.links.len()
-            ));
+            return Err(CouplingError::Components {
+                checkpoint: s.links.len(),
+                deck: self.links.len(),
+            });
         }
         for (k, (l, st)) in self.links.iter_mut().zip(s.links).enumerate() {
             l.state = st;
@@ -502,12 +505,9 @@ impl SatelliteCoupling {
         self.events.iter().map(|e| e.active).sum()
     }
 
-    /// The `rigid/…` datasets of a snapshot (one row per body): `id`, `name`, `position` (body
-    /// frame origin, m), `orientation` (unit quaternion w, x, y, z), `linear_velocity` (of the
-    /// centre of mass, m/s), `angular_velocity` (rad/s), `mass` (kg), `center_of_mass` (m),
-    /// `box_center` and `box_half_extents` (collider box in the body frame, m), `active`
-    /// (0 once retired).
-    pub fn rigid_fields(&self) -> Vec<(String, FieldData)> {
+    /// One row per body of the world, for the snapshots' `rigid/…` datasets
+    /// ([`BodyRows`]).
+    pub fn body_rows(&self) -> BodyRows {
         let n = self.world.body_count();
         let mut cols: [Vec<f64>; 8] = Default::default();
         let (mut names, mut active, mut ids) = (Vec::new(), Vec::new(), Vec::new());
@@ -538,26 +538,46 @@ impl SatelliteCoupling {
             names.push(self.world.body_name(id).unwrap_or("").to_string());
             active.push(u32::from(self.world.is_active(id)));
         }
-        let m = ids.len();
-        let names_of = [
-            ("position", 3),
-            ("orientation", 4),
-            ("linear_velocity", 3),
-            ("angular_velocity", 3),
-            ("mass", 1),
-            ("center_of_mass", 3),
-            ("box_center", 3),
-            ("box_half_extents", 3),
-        ];
-        let mut out = vec![
-            ("rigid/id".to_string(), FieldData::U64(ids)),
-            ("rigid/name".to_string(), FieldData::Str(names)),
-            ("rigid/active".to_string(), FieldData::U32(active)),
-        ];
-        for ((name, w), data) in names_of.into_iter().zip(cols) {
-            let shape = if w == 1 { vec![m] } else { vec![m, w] };
-            out.push((format!("rigid/{name}"), FieldData::F64 { data, shape }));
+        let columns = BodyRows::COLUMNS
+            .into_iter()
+            .zip(cols)
+            .map(|((name, width), data)| (name, width, data))
+            .collect();
+        BodyRows {
+            id: ids,
+            name: names,
+            active,
+            columns,
         }
-        out
     }
+}
+
+/// The bodies of a rigid world, one row each, as plain columns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyRows {
+    /// Body index.
+    pub id: Vec<u64>,
+    /// Body name.
+    pub name: Vec<String>,
+    /// 1 while in the world, 0 once retired.
+    pub active: Vec<u32>,
+    /// (name, width, row-major data) of each column of [`BodyRows::COLUMNS`].
+    pub columns: Vec<(&'static str, usize, Vec<f64>)>,
+}
+
+impl BodyRows {
+    /// The f64 columns and their widths: `position` (body frame origin, m), `orientation`
+    /// (unit quaternion w, x, y, z), `linear_velocity` (of the centre of mass, m/s),
+    /// `angular_velocity` (rad/s), `mass` (kg), `center_of_mass` (m), `box_center` and
+    /// `box_half_extents` (collider box in the body frame, m).
+    pub const COLUMNS: [(&'static str, usize); 8] = [
+        ("position", 3),
+        ("orientation", 4),
+        ("linear_velocity", 3),
+        ("angular_velocity", 3),
+        ("mass", 1),
+        ("center_of_mass", 3),
+        ("box_center", 3),
+        ("box_half_extents", 3),
+    ];
 }

@@ -13,14 +13,13 @@
 //!   `u = Y / (ρ0 c0)` (≈ 20 m/s for Al 6061-T6), the elastic-impact estimate of Zukas, *High
 //!   Velocity Impact Dynamics* (1990), ch. 1 (σ = ρ c v).
 //! - **Patch** ([`patch_points`]): the component's lattice (spacing Δx, points at
-//!   `centre − ½(n−1)Δx + kΔx` of each shape's bounding box, the rule of [`crate::deck::scene`],
-//!   classified by [`crate::deck::shapes::classify`] so walls and fills come out as a deck body
+//!   `centre − ½(n−1)Δx + kΔx` of each shape's bounding box, [`crate::geometry::Lattice`],
+//!   classified by [`crate::geometry::classify`] so walls and fills come out as a deck body
 //!   would) within the wake radius of the contact point becomes active SPH; the points in a
 //!   shell of `ring` beyond it become boundary particles that move with the body
 //!   ([`super::boundary`]). A radius of `f64::INFINITY` wakes the whole component.
 
-use crate::deck::schema::{Axis, Shape};
-use crate::deck::shapes::{self, Region};
+use crate::geometry::{self, Axis, Lattice, Region, Shape};
 use crate::material::Material;
 use crate::rigid::LinkShape;
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -339,7 +338,7 @@ impl LatticeShape {
 
     /// Largest distance of the shape's bounding box corners from its centre, m.
     pub fn bounding_radius(&self) -> f64 {
-        let (lo, hi) = shapes::bounds(&self.shape, 3);
+        let (lo, hi) = geometry::bounds(&self.shape, 3);
         0.5 * (0..3).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>().sqrt()
     }
 }
@@ -367,7 +366,7 @@ pub fn patch_points(
     ring: f64,
     dx: f64,
 ) -> Vec<WokenPoint> {
-    let (lo, hi) = shapes::bounds(&shape.shape, 3);
+    let lattice = Lattice::of(&shape.shape, 3, dx);
     let to_world = body_pose * shape.pose;
     let c = to_world.inverse_transform_point(centre);
     let outer = radius + ring;
@@ -375,8 +374,8 @@ pub fn patch_points(
     let mut start = [0.0; 3];
     let mut range = [(0i64, 0i64); 3];
     for k in 0..3 {
-        count[k] = (((hi[k] - lo[k]) / dx).round() as i64).max(1);
-        start[k] = 0.5 * (lo[k] + hi[k]) - 0.5 * (count[k] as f64 - 1.0) * dx;
+        count[k] = lattice.count[k] as i64;
+        start[k] = lattice.start[k];
         range[k] = if outer.is_finite() {
             let a = ((c[k] - outer - start[k]) / dx).floor() as i64;
             let b = ((c[k] + outer - start[k]) / dx).ceil() as i64;
@@ -398,7 +397,7 @@ pub fn patch_points(
                 if r > outer {
                     continue;
                 }
-                let material = match shapes::classify(&shape.shape, &x) {
+                let material = match geometry::classify(&shape.shape, &x) {
                     Region::Outside => continue,
                     Region::Solid => shape.material,
                     Region::Fill => match shape.fill {

@@ -10,7 +10,6 @@ pub mod handover_schema;
 pub mod satellite_schema;
 pub mod scene;
 pub mod schema;
-pub mod shapes;
 
 pub use scene::{build_scene, Scene};
 pub use schema::Deck;

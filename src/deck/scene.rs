@@ -6,12 +6,13 @@
 //! gap or overlap.
 
 use super::schema::{Body, Deck, Source};
-use super::shapes::{self, Region};
 use super::DeckError;
+use crate::geometry::{self, Lattice, Region};
 
 mod check_body;
 mod output;
 mod satellite;
+mod settings;
 use crate::material::{Material, MaterialLibrary};
 use crate::sim::SphOptions;
 use crate::sph::equations::ForceOptions;
@@ -22,6 +23,7 @@ use crate::sph::{Particles, Vector};
 use check_body::check_body;
 use output::output_times;
 pub use satellite::SatelliteScene;
+pub use settings::{CHECKPOINT_WALL_S, FRAME_FIELD};
 use std::path::{Path, PathBuf};
 
 /// Every dataset name a snapshot may hold (`output.fields`).
@@ -48,8 +50,9 @@ pub struct Scene {
     pub file: PathBuf,
     /// Run name (deck `simulation.name` or the file stem).
     pub name: String,
-    /// The deck as parsed.
-    pub deck: Deck,
+    /// The deck as parsed (read outside [`crate::deck`] through the resolved accessors of
+    /// [`settings`]).
+    deck: Deck,
     /// Materials in index order; `material_names[k]` is the deck's name for `materials[k]`.
     pub materials: Vec<Material>,
     /// Deck names of the materials.
@@ -442,14 +445,7 @@ impl Scene {
     ) -> Result<(), DeckError> {
         let dx = body.spacing;
         let h = self.deck.sph.h.unwrap_or(self.deck.sph.h_over_dx * dx);
-        let (lo, hi) = shapes::bounds(&body.shape, D);
-        let counts: Vec<usize> = (0..D)
-            .map(|k| (((hi[k] - lo[k]) / dx).round() as usize).max(1))
-            .collect();
-        // Centre the lattice in the bounding box.
-        let start: Vec<f64> = (0..D)
-            .map(|k| 0.5 * (lo[k] + hi[k]) - 0.5 * (counts[k] as f64 - 1.0) * dx)
-            .collect();
+        let lattice = Lattice::of(&body.shape, D, dx);
         let v = initial_velocity::<D>(body);
         let vol = dx.powi(D as i32);
         let state = |m: u32, key: &str| -> Result<(f64, f64), DeckError> {
@@ -478,17 +474,10 @@ impl Scene {
             Some(f) => Some((f, state(f, "pressure")?)),
             None => None,
         };
-        let total: usize = counts.iter().product();
-        let mut idx = [0usize; 3];
         let mut x = vec![0.0; D];
-        for n in 0..total {
-            let mut r = n;
-            for k in 0..D {
-                idx[k] = r % counts[k];
-                r /= counts[k];
-                x[k] = start[k] + idx[k] as f64 * dx;
-            }
-            let (m, (rho, e)) = match shapes::classify(&body.shape, &x) {
+        for n in 0..lattice.len() {
+            lattice.point(n, &mut x);
+            let (m, (rho, e)) = match geometry::classify(&body.shape, &x) {
                 Region::Outside => continue,
                 Region::Solid => (mat, solid),
                 Region::Fill => match filled {

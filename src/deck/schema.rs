@@ -3,6 +3,7 @@
 //! Every section denies unknown keys; dimensional values accept numbers (SI) or strings with units
 //! through [`crate::units::de`].
 
+pub use crate::geometry::{Axis, Shape};
 use crate::sim::DensityMode;
 use crate::sph::solid::ArtificialStress;
 use crate::sph::viscosity::Viscosity;
@@ -195,123 +196,6 @@ pub struct Velocity {
 
 fn opt_velocity_vec<'d, D: serde::Deserializer<'d>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {
     de::velocity_vec(d).map(Some)
-}
-
-/// Axis of a cylinder or tube.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum Axis {
-    /// Along x.
-    X,
-    /// Along y.
-    Y,
-    /// Along z.
-    Z,
-}
-
-impl Axis {
-    /// Index of the axis.
-    pub fn index(self) -> usize {
-        match self {
-            Axis::X => 0,
-            Axis::Y => 1,
-            Axis::Z => 2,
-        }
-    }
-}
-
-fn default_axis() -> Axis {
-    Axis::Z
-}
-
-/// Shapes, tagged by `type`. Coordinates are lists of D lengths.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum Shape {
-    /// Axis-aligned box (a segment in 1D, a rectangle in 2D); with `wall`, a hollow box.
-    #[serde(alias = "rectangle", alias = "segment")]
-    Box {
-        /// Lower corner.
-        #[serde(deserialize_with = "de::length_vec")]
-        min: Vec<f64>,
-        /// Upper corner.
-        #[serde(deserialize_with = "de::length_vec")]
-        max: Vec<f64>,
-        /// Wall thickness of a hollow box (its interior takes the body's `fill`).
-        #[serde(default, deserialize_with = "de::opt_length")]
-        wall: Option<f64>,
-    },
-    /// Disk (2D) or sphere (3D); with `wall`, a ring or spherical shell.
-    #[serde(alias = "disk", alias = "sphere")]
-    Circle {
-        /// Centre.
-        #[serde(deserialize_with = "de::length_vec")]
-        center: Vec<f64>,
-        /// Radius.
-        #[serde(deserialize_with = "de::length")]
-        radius: f64,
-        /// Wall thickness of a shell (its interior takes the body's `fill`).
-        #[serde(default, deserialize_with = "de::opt_length")]
-        wall: Option<f64>,
-    },
-    /// Annulus (2D) or, in 3D, a tube along `axis` of length `length`.
-    #[serde(alias = "tube")]
-    Ring {
-        /// Centre.
-        #[serde(deserialize_with = "de::length_vec")]
-        center: Vec<f64>,
-        /// Inner radius.
-        #[serde(deserialize_with = "de::length")]
-        inner_radius: f64,
-        /// Outer radius.
-        #[serde(deserialize_with = "de::length")]
-        outer_radius: f64,
-        /// 3D: axis of the tube (default z).
-        #[serde(default = "default_axis")]
-        axis: Axis,
-        /// 3D: length of the tube.
-        #[serde(default, deserialize_with = "de::opt_length")]
-        length: Option<f64>,
-    },
-    /// Solid cylinder, 3D, along `axis`; with `wall`, a closed can.
-    Cylinder {
-        /// Centre.
-        #[serde(deserialize_with = "de::length_vec")]
-        center: Vec<f64>,
-        /// Radius.
-        #[serde(deserialize_with = "de::length")]
-        radius: f64,
-        /// Length along the axis.
-        #[serde(deserialize_with = "de::length")]
-        length: f64,
-        /// Axis (default z).
-        #[serde(default = "default_axis")]
-        axis: Axis,
-        /// Wall thickness of a can.
-        #[serde(default, deserialize_with = "de::opt_length")]
-        wall: Option<f64>,
-    },
-    /// Polygon (2D), vertices in order; with `wall`, a hollow polygon: the points within `wall`
-    /// of its boundary are the body's material and the deeper ones its `fill`, on one lattice
-    /// (a filled casing of any outline, such as the paper's liquid-filled pellet of Figure 5).
-    Polygon {
-        /// Vertices.
-        #[serde(deserialize_with = "de::point_list")]
-        points: Vec<Vec<f64>>,
-        /// Wall thickness of a hollow polygon (its interior takes the body's `fill`).
-        #[serde(default, deserialize_with = "de::opt_length")]
-        wall: Option<f64>,
-    },
-    /// Thick polyline (2D): plates of `thickness` centred on each segment, joined at the
-    /// vertices — a frame like the paper's.
-    Polyline {
-        /// Vertices.
-        #[serde(deserialize_with = "de::point_list")]
-        points: Vec<Vec<f64>>,
-        /// Plate thickness.
-        #[serde(deserialize_with = "de::length")]
-        thickness: f64,
-    },
 }
 
 /// `[[sources]]`: energy added at t = 0.

@@ -7,6 +7,7 @@
 use super::frame;
 use crate::coupling::handover::{HandoverEvent, HandoverStats};
 use crate::coupling::ledger::{ledger_csv, LedgerDrift};
+use crate::coupling::satellite_coupling::BodyRows;
 use crate::coupling::{Handover, SatelliteCoupling, Stepped, WakeEvent};
 use crate::io::atomic::write_atomic;
 use crate::io::snapshot::{FieldData, Frame};
@@ -53,9 +54,25 @@ pub(super) fn run_frame<const D: usize>(
         f
     };
     if let Some(c) = &h.coupling {
-        f.fields.extend(c.rigid_fields());
+        f.fields.extend(rigid_fields(c.body_rows()));
     }
     f
+}
+
+/// The `rigid/…` datasets of a snapshot, one row per body: `id`, `name`, `active` (0 once
+/// retired) and the columns of [`BodyRows::COLUMNS`].
+fn rigid_fields(rows: BodyRows) -> Vec<(String, FieldData)> {
+    let m = rows.id.len();
+    let mut out = vec![
+        ("rigid/id".to_string(), FieldData::U64(rows.id)),
+        ("rigid/name".to_string(), FieldData::Str(rows.name)),
+        ("rigid/active".to_string(), FieldData::U32(rows.active)),
+    ];
+    for (name, w, data) in rows.columns {
+        let shape = if w == 1 { vec![m] } else { vec![m, w] };
+        out.push((format!("rigid/{name}"), FieldData::F64 { data, shape }));
+    }
+    out
 }
 
 /// Appends the present state to the ledger and writes `ledger.csv` (atomically) into `dir`.

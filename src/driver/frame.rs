@@ -16,6 +16,25 @@ pub fn frame<const D: usize>(
     let mut order: Vec<usize> = (0..p.len()).collect();
     order.sort_by_key(|&i| p.id[i]);
     let want = |name: &str| fields.is_none_or(|f| f.iter().any(|x| x == name));
+    let mut out = particle_fields(p, &order, &want);
+    out.extend(stress_fields(p, &order, &want));
+    if let Some(label) = fragment_labels(p, &order, rho0) {
+        out.push(("fragment".into(), FieldData::U32(label)));
+    }
+    Frame {
+        time,
+        step,
+        fields: out,
+    }
+}
+
+/// The datasets of every particle (`id`, `material`, kinematics, thermodynamic state, h) that
+/// `want` selects, in `order`.
+fn particle_fields<const D: usize>(
+    p: &Particles<D>,
+    order: &[usize],
+    want: &dyn Fn(&str) -> bool,
+) -> Vec<(String, FieldData)> {
     let scalar = |v: &[f64]| FieldData::scalar(order.iter().map(|&i| v[i]).collect());
     let vector = |v: &[crate::sph::Vector<D>]| FieldData::F64 {
         data: order
@@ -51,41 +70,64 @@ pub fn frame<const D: usize>(
             out.push((name.to_string(), make()));
         }
     }
-    if let Some(st) = &p.stress {
-        if want("deviatoric_stress") {
-            out.push((
-                "deviatoric_stress".into(),
-                FieldData::F64 {
-                    // Row-major D×D per particle.
-                    data: order
-                        .iter()
-                        .flat_map(|&i| {
-                            let s = st.s[i];
-                            (0..D).flat_map(move |r| (0..D).map(move |c| s[(r, c)]))
-                        })
-                        .collect(),
-                    shape: vec![p.len(), D, D],
-                },
-            ));
-        }
-        if D == 2 && want("deviatoric_stress_zz") {
-            out.push((
-                "deviatoric_stress_zz".into(),
-                FieldData::scalar(
-                    order
-                        .iter()
-                        .map(|&i| crate::sph::stress::s_zz(&st.s[i]))
-                        .collect(),
-                ),
-            ));
-        }
-        if want("plastic_strain") {
-            out.push(("plastic_strain".into(), scalar(&st.eps_p)));
-        }
-        if want("damage") {
-            out.push(("damage".into(), scalar(&st.damage)));
-        }
+    out
+}
+
+/// The strength datasets (deviatoric stress, its zz part in 2D, plastic strain, damage) that
+/// `want` selects, in `order`; none without strength.
+fn stress_fields<const D: usize>(
+    p: &Particles<D>,
+    order: &[usize],
+    want: &dyn Fn(&str) -> bool,
+) -> Vec<(String, FieldData)> {
+    let mut out = Vec::new();
+    let Some(st) = &p.stress else {
+        return out;
+    };
+    let scalar = |v: &[f64]| FieldData::scalar(order.iter().map(|&i| v[i]).collect());
+    if want("deviatoric_stress") {
+        out.push((
+            "deviatoric_stress".into(),
+            FieldData::F64 {
+                // Row-major D×D per particle.
+                data: order
+                    .iter()
+                    .flat_map(|&i| {
+                        let s = st.s[i];
+                        (0..D).flat_map(move |r| (0..D).map(move |c| s[(r, c)]))
+                    })
+                    .collect(),
+                shape: vec![p.len(), D, D],
+            },
+        ));
     }
+    if D == 2 && want("deviatoric_stress_zz") {
+        out.push((
+            "deviatoric_stress_zz".into(),
+            FieldData::scalar(
+                order
+                    .iter()
+                    .map(|&i| crate::sph::stress::s_zz(&st.s[i]))
+                    .collect(),
+            ),
+        ));
+    }
+    if want("plastic_strain") {
+        out.push(("plastic_strain".into(), scalar(&st.eps_p)));
+    }
+    if want("damage") {
+        out.push(("damage".into(), scalar(&st.damage)));
+    }
+    out
+}
+
+/// Friends-of-friends fragment ids of the particles in `order`
+/// ([`crate::coupling::find_fragments`], default options); None when they cannot be found.
+fn fragment_labels<const D: usize>(
+    p: &Particles<D>,
+    order: &[usize],
+    rho0: &[f64],
+) -> Option<Vec<u32>> {
     let pick = |v: &[f64]| order.iter().map(|&i| v[i]).collect::<Vec<f64>>();
     let x: Vec<_> = order.iter().map(|&i| p.x[i]).collect();
     let mat_rho0: Vec<f64> = order
@@ -102,12 +144,5 @@ pub fn frame<const D: usize>(
         damage.as_deref(),
         &opt,
     );
-    if let Ok(f) = found {
-        out.push(("fragment".into(), FieldData::U32(f.label)));
-    }
-    Frame {
-        time,
-        step,
-        fields: out,
-    }
+    found.ok().map(|f| f.label)
 }

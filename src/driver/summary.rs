@@ -1,10 +1,17 @@
 //! `summary.json`: the figures of a finished run ([`RunSummary`]) and the step that limited it
-//! most ([`DtLimiter`]).
+//! most ([`DtLimiter`]), gathered when a [`super::Run`] finishes, and the deck's PNG frames.
 
-use super::{HandoverSummary, RigidSummary};
-use crate::sim::{Energy, StageTimers};
+use super::coupled::{handover_summary, rigid_summary};
+use super::{to_vec, HandoverSummary, RigidSummary};
+use crate::coupling::Handover;
+use crate::deck::Scene;
+use crate::io::atomic::write_atomic;
+use crate::io::{plot, IoError};
+use crate::sim::{Energy, Limiter, RigidCriterion, Simulation, StageTimers};
+use crate::sph::timestep::Criterion;
 use serde::Serialize;
 use std::collections::BTreeMap;
+use std::path::Path;
 
 /// The figures of a finished run, written as `summary.json`.
 #[derive(Clone, Debug, Serialize)]
@@ -89,4 +96,118 @@ pub struct DtLimiter {
     pub material: String,
     /// Simulated time of the step, s.
     pub time_s: f64,
+}
+
+/// What a finished run hands to [`build`].
+pub(super) struct Parts<'a, const D: usize> {
+    pub scene: &'a Scene,
+    pub sim: &'a Simulation<D>,
+    pub rigid: Option<&'a Handover<D>>,
+    /// Energy and momentum at t = 0.
+    pub e0: Energy,
+    pub p0: &'a [f64],
+    /// Wall time of the step loop with the run restarted from, s.
+    pub wall_total: f64,
+    pub particle_steps: u64,
+    pub rigid_counts: &'a BTreeMap<RigidCriterion, u64>,
+    pub dt_min: Option<DtLimiter>,
+    pub snapshots: usize,
+    pub error: Option<String>,
+    pub interrupted: bool,
+    pub restarted_from: Option<String>,
+    pub out_dir: Option<String>,
+}
+
+/// The summary of a finished run.
+pub(super) fn build<const D: usize>(r: &Parts<'_, D>) -> RunSummary {
+    let (scene, sim) = (r.scene, r.sim);
+    let e1 = sim.energy();
+    let p0 = crate::sph::Vector::<D>::from_column_slice(r.p0);
+    let p1 = sim.particles.momentum();
+    RunSummary {
+        deck: scene.file.display().to_string(),
+        name: scene.name.clone(),
+        dimension: D,
+        particles: sim.particles.len(),
+        steps: sim.step,
+        end_time_s: sim.time,
+        wall_s: r.wall_total,
+        particle_steps_per_s: if r.wall_total > 0.0 {
+            r.particle_steps as f64 / r.wall_total
+        } else {
+            0.0
+        },
+        energy_rel_error: (e1.total - r.e0.total) / r.e0.total.abs().max(f64::MIN_POSITIVE),
+        momentum_abs_error: (p1 - p0).norm(),
+        dt_limiter_counts: dt_limiter_counts(&sim.dt_counts, r.rigid_counts),
+        dt_min: r.dt_min.clone(),
+        energy_initial: r.e0,
+        energy_final: e1,
+        momentum_initial: to_vec(p0),
+        momentum_final: to_vec(p1),
+        stage_wall_s: sim.timers,
+        threads: rayon::current_num_threads(),
+        snapshots: r.snapshots,
+        error: r.error.clone(),
+        interrupted: r.interrupted,
+        restarted_from: r.restarted_from.clone(),
+        strength: models(scene, |m| m.strength.as_ref().map(strength_name)),
+        damage: models(scene, |m| m.damage.as_ref().map(|d| d.name())),
+        artificial_stress: scene.artificial_stress().map(|a| (a.epsilon, a.n)),
+        corrected_gradient: scene.corrected_gradient(),
+        out_dir: r.out_dir.clone(),
+        rigid: r.rigid.and_then(|h| h.coupling.as_ref()).map(rigid_summary),
+        handover: r.rigid.filter(|h| h.freezes()).map(handover_summary),
+        sph_particle_steps: r.particle_steps,
+        neighbour_builds: sim.neighbour_builds(),
+    }
+}
+
+/// Material name → model name, for the materials that have one.
+fn models(
+    scene: &Scene,
+    model: impl Fn(&crate::material::Material) -> Option<&'static str>,
+) -> BTreeMap<String, String> {
+    let named = scene.material_names.iter().zip(&scene.materials);
+    named
+        .filter_map(|(n, m)| model(m).map(|s| (n.clone(), s.to_string())))
+        .collect()
+}
+
+fn strength_name(s: &crate::material::strength::Strength) -> &'static str {
+    use crate::material::strength::Strength;
+    match s {
+        Strength::ElasticPlastic(_) => "elastic_plastic",
+        Strength::JohnsonCook(_) => "johnson_cook",
+        Strength::Elastic(_) => "elastic",
+    }
+}
+
+/// `summary.json`'s `dt_limiter_counts`: SPH and rigid-only steps by criterion name.
+fn dt_limiter_counts(
+    sph: &BTreeMap<Criterion, u64>,
+    rigid: &BTreeMap<RigidCriterion, u64>,
+) -> BTreeMap<String, u64> {
+    let sph = sph.iter().map(|(k, v)| (Limiter::Sph(*k), *v));
+    let rigid = rigid.iter().map(|(k, v)| (Limiter::Rigid(*k), *v));
+    sph.chain(rigid)
+        .map(|(k, v)| (k.name().to_string(), v))
+        .collect()
+}
+
+/// Writes `summary.json` (atomically) into `dir`.
+pub(super) fn write(summary: &RunSummary, dir: &Path) -> Result<(), IoError> {
+    let path = dir.join("summary.json");
+    let json = serde_json::to_vec_pretty(summary).map_err(|e| IoError::Invalid {
+        path: path.clone(),
+        reason: e.to_string(),
+    })?;
+    write_atomic(&path, &json)
+}
+
+/// Draws the deck's PNG frames at `times` from the snapshots in `dir`.
+pub(super) fn plot_frames(scene: &Scene, dir: &Path, times: &[f64]) -> Result<(), IoError> {
+    let colour = plot::ColourBy::parse(scene.frame_field());
+    let window = scene.frame_window().map(|(x, y)| plot::Window { x, y });
+    plot::plot_run(dir, &colour, Some(times), window, &scene.material_names).map(|_| ())
 }

@@ -21,8 +21,10 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::time::Instant;
 
+pub mod limiter;
 mod particle_set;
 mod state;
+pub use limiter::{Limiter, RigidCriterion};
 pub use state::SimState;
 
 /// How density is obtained (`sph.density`).

@@ -93,19 +93,19 @@ impl CaseCtx<'_> {
         let parsed = deck::from_value(&base, value).map_err(check)?;
         let scene = deck::build_scene(&base, parsed).map_err(check)?;
         if let Some(t) = target {
-            if !scene.deck.bodies.iter().any(|b| b.name.as_ref() == Some(t)) {
+            if !(0..scene.body_count()).any(|b| scene.body_name(b) == Some(t.as_str())) {
                 return Err(self.err(
                     "metrics.target",
                     format!("the deck {} has no body named {t:?}", base.display()),
                 ));
             }
         }
-        if self.projectile >= scene.deck.bodies.len() {
+        if self.projectile >= scene.body_count() {
             return Err(self.err(
                 "matrix.projectile",
                 format!(
                     "a body index below {}, found {}",
-                    scene.deck.bodies.len(),
+                    scene.body_count(),
                     self.projectile
                 ),
             ));

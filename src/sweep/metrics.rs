@@ -168,7 +168,7 @@ fn measure_d<const D: usize>(dir: &Path, inp: &CaseInputs) -> Result<CaseMetrics
         }
     }
     let body = |id: u64| body_of.get(id as usize).copied().unwrap_or(u32::MAX) as usize;
-    let nbodies = scene.deck.bodies.len();
+    let nbodies = scene.body_count();
     let members = |c: &ParticleCloud<D>| {
         let mut out = vec![Vec::new(); nbodies];
         for (i, &id) in c.id.iter().enumerate() {
@@ -182,11 +182,8 @@ fn measure_d<const D: usize>(dir: &Path, inp: &CaseInputs) -> Result<CaseMetrics
     let at_end = members(&end);
     let mass = |idx: &[usize]| idx.iter().map(|&i| initial.m[i]).sum::<f64>();
     let target = match &inp.settings.target {
-        Some(name) => scene
-            .deck
-            .bodies
-            .iter()
-            .position(|b| b.name.as_ref() == Some(name))
+        Some(name) => (0..scene.body_count())
+            .find(|&b| scene.body_name(b) == Some(name.as_str()))
             .ok_or_else(|| bad(format!("no body named {name:?}")))?,
         None => (0..nbodies)
             .max_by(|&a, &b| {

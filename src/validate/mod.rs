@@ -47,6 +47,9 @@ pub enum ValidateError {
     /// The simulation stopped.
     #[error(transparent)]
     Sim(#[from] SimError),
+    /// A run through [`crate::driver::Run`] could not go on.
+    #[error(transparent)]
+    Run(#[from] crate::driver::RunError),
     /// An exact solution could not be computed.
     #[error(transparent)]
     Exact(#[from] exact::ExactError),

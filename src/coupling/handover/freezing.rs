@@ -268,9 +268,9 @@ impl<const D: usize> Handover<D> {
             self.state.stats.heat_at_freeze += heat;
             self.state.events.push(HandoverEvent::at(
                 if welded.is_some() {
-                    "attached_freeze"
+                    EventKind::AttachedFreeze
                 } else {
-                    "freeze"
+                    EventKind::Freeze
                 },
                 sim,
                 body.0,

@@ -179,7 +179,7 @@ impl<const D: usize> Handover<D> {
         }
         self.state.stats.wakes += 1;
         self.state.events.push(HandoverEvent::at(
-            "wake",
+            EventKind::Wake,
             sim,
             b.0,
             count,
@@ -265,7 +265,7 @@ impl<const D: usize> Handover<D> {
         }
         self.state.stats.patch_wakes += 1;
         self.state.events.push(HandoverEvent::at(
-            "patch_wake",
+            EventKind::PatchWake,
             sim,
             old_body.0,
             woken,

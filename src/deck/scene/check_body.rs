@@ -1,9 +1,9 @@
 //! Checks of one `[[bodies]]` entry against the deck's dimension.
 
 use super::super::schema::Body;
-use super::super::shapes;
 use super::super::DeckError;
 use super::err;
+use crate::geometry;
 use std::path::Path;
 
 /// Checks spacing, shape, velocity, density and initial state of body `b`.
@@ -12,9 +12,9 @@ pub(super) fn check_body(file: &Path, b: usize, body: &Body, dim: usize) -> Resu
     if !(body.spacing > 0.0) {
         return Err(err(file, key("spacing"), "a positive length", body.spacing));
     }
-    shapes::check(&body.shape, dim)
+    geometry::check(&body.shape, dim)
         .map_err(|(k, e, f)| err(file, key(&format!("shape.{k}")), &e, f))?;
-    let (lo, hi) = shapes::bounds(&body.shape, dim);
+    let (lo, hi) = geometry::bounds(&body.shape, dim);
     let cells: f64 = (0..dim)
         .map(|k| ((hi[k] - lo[k]) / body.spacing).ceil().max(1.0))
         .product();

@@ -4,11 +4,11 @@
 
 use super::super::satellite_schema::{SatelliteSection, WAKE_RADIUS_FACTOR};
 use super::super::schema::Body;
-use super::super::shapes;
 use super::super::DeckError;
 use super::err;
 use crate::coupling::wake::LatticeShape;
 use crate::coupling::{yield_wake_speed, CouplingLink, LinkWake, SatelliteCoupling, WakeOptions};
+use crate::geometry;
 use crate::material::Material;
 use crate::rigid::satellite::load;
 use crate::rigid::{Placement, RigidOptions, RigidWorld, SatelliteError, SatelliteOptions};
@@ -139,7 +139,7 @@ pub(super) fn check_satellite(
     let impactor = bodies
         .iter()
         .map(|b| {
-            let (lo, hi) = shapes::bounds(&b.shape, dim);
+            let (lo, hi) = geometry::bounds(&b.shape, dim);
             (0..dim).map(|k| hi[k] - lo[k]).fold(0.0, f64::max)
         })
         .fold(0.0, f64::max);

@@ -21,13 +21,11 @@
 //! 0.4 mm spacing and an end time scaled to the shorter flight (35 µs).
 
 use crate::coupling::fragments::{find_fragments, FragmentOptions};
-use crate::coupling::{Handover, Stepped};
 use crate::deck::{self, Scene};
-use crate::sim::Simulation;
+use crate::driver::{Run, RunOptions};
 use crate::sph::Particles;
 use crate::validate::{Level, Row, ValidateError};
 use std::path::Path;
-use std::time::Instant;
 
 const DECK: &str = include_str!("../../../decks/two_plates_hybrid.toml");
 const FILE: &str = "decks/two_plates_hybrid.toml";
@@ -117,50 +115,42 @@ pub fn plates_scene(quick: bool, hybrid: bool) -> Result<Scene, ValidateError> {
 
 /// Runs a two-plates scene to its end and measures it.
 pub fn run_plates(scene: &Scene) -> Result<PlatesRun, ValidateError> {
-    let mut sim = Simulation::<2>::new(
-        scene.particles::<2>()?,
-        scene.materials.clone(),
-        scene.sph_options(),
-    )?;
-    let end = scene.deck.simulation.end_time;
-    let rear = scene.deck.bodies[2].shape.clone();
-    let (y_lo, y_hi) = match rear {
-        crate::deck::schema::Shape::Box { min, max, .. } => (min[1], max[1]),
+    let end = scene.end_time();
+    let (y_lo, y_hi) = match scene.body_shape(2) {
+        crate::geometry::Shape::Box { min, max, .. } => (min[1], max[1]),
         _ => return Err(ValidateError::Rigid("rear plate is not a rectangle".into())),
     };
-    let start = Instant::now();
-    let (mut particle_steps, mut steps) = (0u64, 0u64);
-    // The all-SPH run goes through a handover without `[handover]` too: only its ledger.
-    let mut h = Handover::new(scene.handover, None, &sim);
-    h.record(&sim);
+    // The all-SPH run keeps the conservation ledger too.
+    let opts = RunOptions {
+        ledger: true,
+        ..Default::default()
+    };
+    let mut run = Run::<2>::start(scene, &opts)?;
+    run.ledger_drift();
     // Rear-plate particles set moving: faster than MOVING_SPEED at any sample (the plate rings,
     // so the moving set at one instant flickers with the phase of its vibration).
     let mut moved = std::collections::BTreeSet::new();
     let mut next_sample = SAMPLE_S;
-    while sim.time < end {
-        let n = sim.particles.len() as u64;
-        if let Stepped::Sph(_) = h.step(&mut sim, end)? {
-            particle_steps += n;
-            steps += 1;
-        }
-        if sim.time >= next_sample || sim.time >= end {
+    run.advance_to(end, |r| {
+        if r.sim.time >= next_sample || r.sim.time >= end {
             // Frozen plate particles count with their body's velocity field.
-            let (all, _) = h.all_particles(&sim);
-            let p = &all;
+            let p = r.all_particles();
             moved.extend(
                 (0..p.len())
                     .filter(|&i| p.body[i] == 2 && p.v[i].norm() > MOVING_SPEED)
                     .map(|i| p.id[i]),
             );
-            next_sample = sim.time + SAMPLE_S;
+            next_sample = r.sim.time + SAMPLE_S;
         }
-    }
-    h.record(&sim);
-    let d = h.drift();
-    let (all, _) = h.all_particles(&sim);
+    })?;
+    let d = run.ledger_drift().unwrap_or_default();
+    let all = run.all_particles();
     let (drift, angular_drift) = (d.mass.max(d.momentum), d.angular_momentum);
-    let (freezes, wakes) = (h.state.stats.freezes, h.state.stats.wakes);
-    let wall = start.elapsed().as_secs_f64();
+    let (freezes, wakes) = run
+        .rigid()
+        .map_or((0, 0), |h| (h.state.stats.freezes, h.state.stats.wakes));
+    let (steps, particle_steps) = run.sph_steps();
+    let wall = run.wall_s();
     let band = (y_hi - y_lo) * 0.5;
     let mid = 0.5 * (y_lo + y_hi);
     let plate: Vec<usize> = (0..all.len()).filter(|&i| all.body[i] == 2).collect();
@@ -174,7 +164,7 @@ pub fn run_plates(scene: &Scene) -> Result<PlatesRun, ValidateError> {
         .filter(|&&i| (all.x[i][1] - mid).abs() < 1.5 * band)
         .map(|&i| all.x[i][0])
         .collect();
-    let spacing = scene.deck.bodies[2].spacing;
+    let spacing = scene.body_spacing(2);
     let gap = super::magi::largest_gap(xs);
     let opening = if gap > 3.0 * spacing { gap } else { 0.0 };
     Ok(PlatesRun {
@@ -355,25 +345,16 @@ pub fn figure4(level: Level) -> Result<Vec<Row>, ValidateError> {
         Ok(sc)
     };
     let run = |sc: &Scene| -> Result<(f64, f64, u64, u64, u64, f64), ValidateError> {
-        let mut sim =
-            Simulation::<2>::new(sc.particles::<2>()?, sc.materials.clone(), sc.sph_options())?;
-        let p = &sim.particles;
+        let mut run = Run::<2>::start(sc, &RunOptions::default())?;
+        let p = &run.sim.particles;
         let upper: std::collections::BTreeSet<u64> = (0..p.len())
             .filter(|&i| p.body[i] == 1 && p.x[i][1] > 0.045 && p.x[i][0] > -0.075)
             .map(|i| p.id[i])
             .collect();
-        let end = sc.deck.simulation.end_time;
-        let mut h = Handover::new(sc.handover, None, &sim);
-        let start = Instant::now();
-        let mut particle_steps = 0u64;
-        while sim.time < end {
-            let n = sim.particles.len() as u64;
-            if let Stepped::Sph(_) = h.step(&mut sim, end)? {
-                particle_steps += n;
-            }
-        }
-        let wall = start.elapsed().as_secs_f64();
-        let (all, _) = h.all_particles(&sim);
+        run.advance_to(sc.end_time(), |_| {})?;
+        let wall = run.wall_s();
+        let (_, particle_steps) = run.sph_steps();
+        let all = run.all_particles();
         let (mut total, mut moving) = (0.0, 0.0);
         for i in 0..all.len() {
             if upper.contains(&all.id[i]) {
@@ -383,15 +364,10 @@ pub fn figure4(level: Level) -> Result<Vec<Row>, ValidateError> {
                 }
             }
         }
-        let s = &h.state.stats;
-        Ok((
-            moving / total,
-            wall,
-            particle_steps,
-            s.freezes,
-            s.wakes,
-            total,
-        ))
+        let (freezes, wakes) = run
+            .rigid()
+            .map_or((0, 0), |h| (h.state.stats.freezes, h.state.stats.wakes));
+        Ok((moving / total, wall, particle_steps, freezes, wakes, total))
     };
     let (f_sph, w_sph, ps_sph, _, _, _) = run(&build(false)?)?;
     let (f_hyb, w_hyb, ps_hyb, freezes, wakes, _) = run(&build(true)?)?;

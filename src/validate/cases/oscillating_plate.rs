@@ -63,7 +63,7 @@ pub fn measure(factor: f64, edits: &[(&str, toml::Value)]) -> Result<PlateRun, V
             p.v[i][1] = vf * c0 * mode(p.x[i][0], l) / mode(l, l);
         }
     }
-    let dx = scene.deck.bodies[1].spacing;
+    let dx = scene.body_spacing(1);
     let tip: Vec<u64> = (0..p.len())
         .filter(|&i| p.body[i] == 1 && p.x[i][0] > l - dx)
         .map(|i| p.id[i])
@@ -86,7 +86,7 @@ pub fn measure(factor: f64, edits: &[(&str, toml::Value)]) -> Result<PlateRun, V
     let (mut crossings, mut extrema) = (Vec::new(), Vec::new());
     let (mut prev_t, mut prev_y): (f64, f64) = (0.0, 0.0);
     let mut peak: f64 = 0.0;
-    let t_end = scene.deck.simulation.end_time;
+    let t_end = scene.end_time();
     while sim.time < t_end {
         sim.step(t_end)?;
         let y = tip_y(&sim) - y0;

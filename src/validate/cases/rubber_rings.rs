@@ -82,7 +82,7 @@ pub fn run_at(f: f64, edits: &[(&str, toml::Value)]) -> Result<Vec<Row>, Validat
     let de = (sim.energy().total - e0).abs() / e0;
     let rb = RowBuilder {
         case: "rubber_rings",
-        resolution: format!("dx={:.1}mm", scene.deck.bodies[0].spacing * 1e3),
+        resolution: format!("dx={:.1}mm", scene.body_spacing(0) * 1e3),
         sim: &sim,
         wall_s: wall,
     };
@@ -125,7 +125,7 @@ pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
     let (p0, p1, _, _, _) = rings(&sim);
     let rb = RowBuilder {
         case: "rubber_rings",
-        resolution: format!("dx={:.1}mm/no_AS", value_scene.deck.bodies[0].spacing * 1e3),
+        resolution: format!("dx={:.1}mm/no_AS", value_scene.body_spacing(0) * 1e3),
         sim: &sim,
         wall_s: wall,
     };

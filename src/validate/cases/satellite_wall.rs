@@ -128,7 +128,7 @@ pub fn wall_impact(
 ) -> Result<WallImpact, ValidateError> {
     let scene = scene(dx, end, radius, satellite)?;
     let mut sim = crate::validate::simulation::<3>(&scene)?;
-    let tag0 = scene.deck.bodies.len() as u32;
+    let tag0 = scene.body_count() as u32;
     let mut coupling: Option<SatelliteCoupling> = match &scene.satellite {
         Some(s) => Some(s.coupling(&scene.materials, tag0)?),
         None => None,

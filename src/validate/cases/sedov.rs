@@ -22,7 +22,7 @@ pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
     let mut rows = Vec::new();
     for &f in factors(level) {
         let scene = scene_at(FILE, DECK, f)?;
-        let dx = scene.deck.bodies[0].spacing;
+        let dx = scene.body_spacing(0);
         let mut sim = simulation::<2>(&scene)?;
         let wall = advance(&mut sim, t_end)?;
         let p = &sim.particles;

@@ -84,11 +84,11 @@ fn target(sim: &Simulation<1>) -> Vec<usize> {
 pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
     let mut rows = Vec::new();
     let fs = factors(level);
-    let t_end = |s: &crate::deck::Scene| s.deck.simulation.end_time;
+    let t_end = |s: &crate::deck::Scene| s.end_time();
     for (k, &f) in fs.iter().enumerate() {
         let finest = k + 1 == fs.len() && level == Level::Full;
         let scene = scene_at(FILE, DECK, f)?;
-        let dx = scene.deck.bodies[1].spacing;
+        let dx = scene.body_spacing(1);
         let mut sim = simulation::<1>(&scene)?;
         let wall = advance(&mut sim, t_end(&scene))?;
         let idx = target(&sim);

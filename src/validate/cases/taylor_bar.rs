@@ -52,9 +52,9 @@ pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
     let fs = coarse_only(level);
     for (k, &f) in fs.iter().enumerate() {
         let scene = scene_at(FILE, DECK, f)?;
-        let dx = scene.deck.bodies[0].spacing;
+        let dx = scene.body_spacing(0);
         let mut sim = simulation::<3>(&scene)?;
-        let wall = advance(&mut sim, scene.deck.simulation.end_time)?;
+        let wall = advance(&mut sim, scene.end_time())?;
         let (length, foot) = rod_shape(&sim, dx);
         let err = (length - FINAL_LENGTH).abs() / FINAL_LENGTH;
         let finest = k + 1 == fs.len() && level == Level::Full;
@@ -81,9 +81,9 @@ pub fn run_2d(level: Level) -> Result<Vec<Row>, ValidateError> {
     let mut rows = Vec::new();
     for &f in coarse_only(level) {
         let scene = scene_at(FILE_2D, DECK_2D, f)?;
-        let dx = scene.deck.bodies[0].spacing;
+        let dx = scene.body_spacing(0);
         let mut sim = simulation::<2>(&scene)?;
-        let wall = advance(&mut sim, scene.deck.simulation.end_time)?;
+        let wall = advance(&mut sim, scene.end_time())?;
         let (length, foot) = rod_shape(&sim, dx);
         let rb = RowBuilder {
             case: "taylor_bar_2d",

@@ -51,7 +51,7 @@ fn run_deck(case: &str, file: &str, text: &str, level: Level) -> Result<Vec<Row>
     let (arm_y, arm_end) = (0.0025, 0.0825);
     let mut arm = Vec::new();
     let mut projectile = Vec::new();
-    let run = run_sampled(&sc, sc.deck.simulation.end_time, |sim| {
+    let run = run_sampled(&sc, sc.end_time(), |sim| {
         if sim.step == 0 {
             arm = tag_by_initial(sim, |b, x| b == 1 && x[1] > -arm_y - 1e-4 && x[0] < arm_end);
             projectile = tag_by_initial(sim, |b, _| b == 0);

@@ -40,11 +40,7 @@ pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
         Level::Full => scene(FILE, DECK, 1.0, None)?,
         Level::Quick => quick_h13(FILE, DECK, 2.0, QUICK)?,
     };
-    let h = sc
-        .deck
-        .sph
-        .h
-        .unwrap_or(sc.deck.sph.h_over_dx * sc.deck.bodies[1].spacing);
+    let h = sc.body_h(1);
     let (x_lo, x_hi, face) = (-0.075, 0.08, 0.0475 - 2.0 * h);
     let (mut upper, mut outside, mut debris) = (Vec::new(), Vec::new(), Vec::new());
     let (mut arrival, mut motion) = (f64::NAN, f64::NAN);

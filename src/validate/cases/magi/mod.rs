@@ -26,11 +26,11 @@ pub use figure5::run as figure5;
 pub use figure6::run as figure6;
 
 use crate::deck::{self, Scene};
-use crate::sim::Simulation;
+use crate::driver::{RunError, RunOptions};
+use crate::sim::{SimError, Simulation};
 use crate::sph::Vector;
-use crate::validate::{simulation, Level, Row, ValidateError};
+use crate::validate::{Level, Row, ValidateError};
 use std::path::Path;
-use std::time::Instant;
 
 /// Tolerance of the relative total-energy error of a run.
 pub const ENERGY_TOLERANCE: f64 = 1e-3;
@@ -52,14 +52,9 @@ pub(crate) fn scene(
     let path = Path::new(file);
     let d = deck::from_value(path, deck::parse_value(path, text)?)?;
     let mut scene = deck::build_scene(path, d)?;
-    for b in scene.deck.bodies.iter_mut() {
-        b.spacing *= factor;
-    }
-    if let Some(h) = scene.deck.sph.h.as_mut() {
-        *h *= factor;
-    }
+    scene.coarsen(factor);
     if let Some(t) = end {
-        scene.deck.simulation.end_time = t;
+        scene.set_end_time(t);
     }
     Ok(scene)
 }
@@ -76,37 +71,46 @@ pub(crate) struct Run {
     pub e0: f64,
     /// Momentum at t = 0, kg/s.
     pub p0: Vector<2>,
+    /// The step error that stopped the run before its end, if any (a failing row).
+    pub error: Option<SimError>,
 }
 
-/// Runs `scene` to its end time, calling `observe` at t = 0 and every `sample` s of simulated
-/// time; a simulation error stops the run (reported by [`common_rows`]). The steps also land
-/// on the deck's output times, as `breakup run` does: where every sample is an output time the
-/// run checked is the run a user gets from the deck, step for step (a fracture can turn on a
+/// Runs `scene` ([`crate::driver::Run`], without outputs) to its end time, calling `observe`
+/// at t = 0 and every `sample` s of simulated time; a simulation error stops the run and is
+/// kept in [`Run::error`] (a failing row of [`Run::common_rows`]). The steps also land on the
+/// deck's output times, as `breakup run` does: where every sample is an output time the run
+/// checked is the run a user gets from the deck, step for step (a fracture can turn on a
 /// step's length: the Figure 5 plug, `validation/magi/README.md`).
 pub(crate) fn run_sampled(
     scene: &Scene,
     sample: f64,
     mut observe: impl FnMut(&Simulation<2>),
 ) -> Result<Run, ValidateError> {
-    let mut sim = simulation::<2>(scene)?;
-    let end = scene.deck.simulation.end_time;
-    let (e0, p0) = (sim.energy().total, sim.particles.momentum());
-    observe(&sim);
-    let start = Instant::now();
+    let mut run = crate::driver::Run::<2>::start(scene, &RunOptions::default())?;
+    let end = scene.end_time();
+    let (e0, p0) = (run.sim.energy().total, run.sim.particles.momentum());
+    observe(&run.sim);
+    let mut error = None;
     for (t, sampled) in stops(&scene.output_times, sample, end) {
-        if sim.advance_to(t).is_err() {
-            break;
+        match run.advance_to(t, |_| {}) {
+            Ok(_) => {}
+            Err(RunError::Sim(e)) => {
+                error = Some(e);
+                break;
+            }
+            Err(e) => return Err(e.into()),
         }
         if sampled {
-            observe(&sim);
+            observe(&run.sim);
         }
     }
     Ok(Run {
-        wall_s: start.elapsed().as_secs_f64(),
-        sim,
+        wall_s: run.wall_s(),
+        sim: run.into_simulation(),
         end,
         e0,
         p0,
+        error,
     })
 }
 
@@ -192,6 +196,9 @@ impl Run {
                 dp <= MOMENTUM_TOLERANCE,
             ),
         ];
+        if let Some(e) = &self.error {
+            rows.push(self.row(case, res, &format!("stopped: {e}"), f64::NAN, 0.0, false));
+        }
         if level == Level::Full {
             rows.push(self.row(
                 case,
@@ -216,8 +223,7 @@ pub(crate) fn quick_h13(
     end: f64,
 ) -> Result<Scene, ValidateError> {
     let mut sc = scene(file, text, factor, Some(end))?;
-    sc.deck.sph.h = None;
-    sc.deck.sph.h_over_dx = 1.3;
+    sc.set_h_over_dx(1.3);
     Ok(sc)
 }
 
