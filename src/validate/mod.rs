@@ -8,6 +8,7 @@
 
 pub mod cases;
 pub mod exact;
+pub mod plot;
 
 use crate::deck::{self, DeckError, Scene};
 use crate::sim::{SimError, Simulation};
