@@ -10,6 +10,7 @@ pub mod handover_schema;
 pub mod satellite_schema;
 pub mod scene;
 pub mod schema;
+pub mod walls;
 
 pub use scene::{build_scene, Scene};
 pub use schema::Deck;

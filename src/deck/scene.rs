@@ -65,6 +65,8 @@ pub struct Scene {
     pub satellite: Option<SatelliteScene>,
     /// The deck's `[handover]`, checked (None: no freezing).
     pub handover: Option<crate::coupling::HandoverOptions>,
+    /// The deck's `[[walls]]`, checked.
+    pub walls: crate::sph::walls::Walls,
 }
 
 fn err(
@@ -311,6 +313,7 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
             }
         }
     }
+    let walls = super::walls::check(file, &deck.walls, sim.dimension, sph)?;
     let output_times = output_times(file, &deck.output, sim)?;
     let name = sim.name.clone().unwrap_or_else(|| {
         file.file_stem()
@@ -327,6 +330,7 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
         output_times,
         satellite,
         handover,
+        walls,
     })
 }
 
@@ -412,6 +416,7 @@ impl Scene {
                 artificial_stress: s.artificial_stress,
                 body_contact: s.body_contact,
             },
+            walls: self.walls,
         }
     }
 
@@ -431,6 +436,7 @@ impl Scene {
                 ));
             }
         }
+        super::walls::check_particles(&self.file, &self.walls, &p)?;
         self.apply_sources(&mut p);
         Ok(p)
     }

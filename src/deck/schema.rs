@@ -27,6 +27,9 @@ pub struct Deck {
     /// `[[bodies]]`: the matter of the scene.
     #[serde(default)]
     pub bodies: Vec<Body>,
+    /// `[[walls]]`: rigid planar walls (mirror ghost particles, `sph::walls`).
+    #[serde(default)]
+    pub walls: Vec<super::walls::WallSpec>,
     /// `[[sources]]`: energy deposited at t = 0 (e.g. a Sedov blast).
     #[serde(default)]
     pub sources: Vec<Source>,

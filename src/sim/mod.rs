@@ -16,6 +16,7 @@ use crate::sph::solid::{self, SolidOptions};
 use crate::sph::stress::{self, StressFields};
 use crate::sph::timestep::{self, Criterion, DtVote, TimestepOptions};
 use crate::sph::verlet::VerletList;
+use crate::sph::walls::{self, Walls};
 use crate::sph::Particles;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -52,6 +53,8 @@ pub struct SphOptions {
     pub timestep: TimestepOptions,
     /// Velocity-gradient correction and artificial stress (solids only).
     pub solid: SolidOptions,
+    /// Rigid planar walls (mirror ghosts, [`crate::sph::walls`]).
+    pub walls: Walls,
 }
 
 /// Wall time spent in each stage, s.
@@ -297,6 +300,13 @@ impl<const D: usize> Simulation<D> {
         let t1 = Instant::now();
         if self.options.density == DensityMode::Summation {
             equations::summation_density::<D, K>(&mut self.particles, &self.neighbors);
+            if !self.options.walls.is_empty() {
+                walls::add_ghost_density::<D, K>(
+                    &mut self.particles,
+                    &self.neighbors,
+                    &self.options.walls,
+                );
+            }
             if self.adaptive_h() {
                 self.update_h_from_density(perm.as_deref());
             }
@@ -304,12 +314,25 @@ impl<const D: usize> Simulation<D> {
         let t2 = Instant::now();
         equations::update_eos(&mut self.particles, &self.materials);
         let t3 = Instant::now();
+        let wall_list = self.options.walls;
         match self.particles.stress.take() {
-            None => equations::forces::<D, K>(
-                &mut self.particles,
-                &self.neighbors,
-                &self.options.forces,
-            ),
+            None => {
+                equations::forces::<D, K>(
+                    &mut self.particles,
+                    &self.neighbors,
+                    &self.options.forces,
+                );
+                if !wall_list.is_empty() {
+                    walls::add_ghost_forces::<D, K>(
+                        &mut self.particles,
+                        None,
+                        &self.neighbors,
+                        &self.options.forces,
+                        &self.options.solid,
+                        &wall_list,
+                    );
+                }
+            }
             Some(mut st) => {
                 let p = &mut self.particles;
                 stress::add_shear_to_sound_speed(&mut p.c, &p.rho, &p.material, &self.strength);
@@ -325,6 +348,16 @@ impl<const D: usize> Simulation<D> {
                     &self.options.forces,
                     &self.options.solid,
                 );
+                if !wall_list.is_empty() {
+                    walls::add_ghost_forces::<D, K>(
+                        p,
+                        Some(&mut st),
+                        nl,
+                        &self.options.forces,
+                        &self.options.solid,
+                        &wall_list,
+                    );
+                }
                 stress::update_stress_rates(&mut st, &p.material, &self.strength);
                 p.stress = Some(st);
             }
@@ -463,6 +496,9 @@ impl<const D: usize> Simulation<D> {
             integrate_density,
             integrate_h,
         );
+        if !self.options.walls.is_empty() {
+            walls::reflect(&mut self.particles, &mut self.half.v, &self.options.walls);
+        }
         self.plastic_return(false);
         self.timers.integration += t0.elapsed().as_secs_f64();
         let power_before = self.boundary_power();

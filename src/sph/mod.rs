@@ -11,6 +11,7 @@ pub mod stress;
 pub mod timestep;
 pub mod verlet;
 pub mod viscosity;
+pub mod walls;
 
 pub use kernel::Kernel;
 

@@ -11,4 +11,5 @@ mod runs;
 mod stability;
 mod sweep;
 mod validation;
+mod walls;
 mod xdmf;

@@ -48,10 +48,6 @@ pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
             ("materials.plate.base", toml::Value::String(material.into())),
             (
                 "bodies[0].velocity.vector",
-                toml::Value::Array(vec![up.into()]),
-            ),
-            (
-                "bodies[1].velocity.vector",
                 toml::Value::Array(vec![(-up).into()]),
             ),
         ];
