@@ -149,6 +149,11 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
             format!("alpha = {}, beta = {}, eta2 = {}", v.alpha, v.beta, v.eta2),
         ));
     }
+    if let Some(k) = &sph.conductivity {
+        if !(k.alpha >= 0.0 && k.alpha.is_finite()) {
+            return Err(err(file, "sph.conductivity.alpha", "a number ≥ 0", k.alpha));
+        }
+    }
     if deck.bodies.is_empty() {
         return Err(err(file, "bodies", "at least one [[bodies]] entry", "none"));
     }
@@ -404,6 +409,7 @@ impl Scene {
                 variable_h: s.variable_h,
                 integrate_h: s.density == crate::sim::DensityMode::Continuity,
                 interface: s.material_interface,
+                conductivity: s.conductivity,
             },
             timestep: TimestepOptions {
                 cfl: sim.cfl,

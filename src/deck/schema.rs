@@ -112,6 +112,9 @@ pub struct SphSection {
     /// Monaghan–Gingold artificial viscosity.
     #[serde(default)]
     pub viscosity: Viscosity,
+    /// Price's (2008) artificial conductivity of fluids; present = on.
+    #[serde(default)]
+    pub conductivity: Option<crate::sph::conductivity::Conductivity>,
     /// Correct the kernel gradient of solids with the matrix B⁻ᵀ (Randles–Libersky / Bonet–Lok)
     /// in the velocity gradient, momentum and energy (`sph::solid`); default false.
     #[serde(default)]
@@ -137,6 +140,7 @@ impl Default for SphSection {
             density: DensityMode::default(),
             variable_h: false,
             viscosity: Viscosity::default(),
+            conductivity: None,
             corrected_gradient: false,
             artificial_stress: None,
             body_contact: Default::default(),

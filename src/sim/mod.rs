@@ -10,7 +10,9 @@ use crate::material::strength::StrengthParams;
 use crate::material::Material;
 use crate::sph::equations::{self, ForceOptions};
 use crate::sph::integrator::{self, HalfStep};
-use crate::sph::kernel::{CubicSpline, Kernel, KernelShape, WendlandC2};
+use crate::sph::kernel::{
+    CubicSpline, Kernel, KernelShape, QuinticSpline, WendlandC2, WendlandC4, WendlandC6,
+};
 use crate::sph::neighbors::NeighborList;
 use crate::sph::solid::{self, SolidOptions};
 use crate::sph::stress::{self, StressFields};
@@ -274,6 +276,9 @@ impl<const D: usize> Simulation<D> {
         match self.options.kernel {
             Kernel::CubicSpline => self.evaluate_with::<CubicSpline>(),
             Kernel::WendlandC2 => self.evaluate_with::<WendlandC2>(),
+            Kernel::WendlandC4 => self.evaluate_with::<WendlandC4>(),
+            Kernel::WendlandC6 => self.evaluate_with::<WendlandC6>(),
+            Kernel::QuinticSpline => self.evaluate_with::<QuinticSpline>(),
         }
     }
 

@@ -4,7 +4,9 @@
 //! - continuity, the alternative: dρ_i/dt = Σ_j m_j v_ij · ∇_i W_ij;
 //! - (7) momentum dv_i/dt = −Σ_j m_j (P_i/ρ_i² + P_j/ρ_j² + Π_ij) ∇_i W_ij;
 //! - (8) energy de_i/dt = (P_i/ρ_i²) Σ_j m_j v_ij · ∇_i W_ij + ½ Σ_j m_j Π_ij v_ij · ∇_i W_ij;
-//! - variable smoothing length dh_i/dt = −(h_i / (D ρ_i)) dρ_i/dt (Benz 1990).
+//! - variable smoothing length dh_i/dt = −(h_i / (D ρ_i)) dρ_i/dt (Benz 1990);
+//! - with `[sph.conductivity]`, Price's (2008) artificial conductivity in (8)
+//!   ([`super::conductivity`]).
 //!
 //! W_ij = W(r_ij, h_ij) with the symmetric h_ij = (h_i + h_j)/2 and ∇_i W_ij = W'(r_ij) x_ij / r_ij,
 //! x_ij = x_i − x_j, v_ij = v_i − v_j. Every loop gathers over the neighbours of one particle in a
@@ -31,6 +33,8 @@ pub struct ForceOptions {
     pub integrate_h: bool,
     /// Pair form between particles of different materials ([`super::solid::InterfaceForm`]).
     pub interface: super::solid::InterfaceForm,
+    /// Artificial conductivity (Price 2008), fluids only; `None` = off.
+    pub conductivity: Option<super::conductivity::Conductivity>,
 }
 
 /// Summation density, equation (6). Fixed particles keep their density.
@@ -97,7 +101,8 @@ pub fn forces<const D: usize, K: KernelShape>(
     let visc_on = !visc.is_off();
     let sums: Vec<Sums<D>> = {
         let (x, v, m, rho, pr, c, h) = (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
-        let material = &p.material;
+        let (material, e) = (&p.material, &p.e);
+        let cond = opt.conductivity;
         let volume_form = opt.interface == super::solid::InterfaceForm::Volume;
         (0..n)
             .into_par_iter()
@@ -113,6 +118,7 @@ pub fn forces<const D: usize, K: KernelShape>(
                 let pi_rho2 = pr[i] / (rhoi * rhoi);
                 let mut vdw_sum = 0.0;
                 let mut visc_de = 0.0;
+                let mut cond_de = 0.0;
                 for &j in nl.of(i) {
                     let j = j as usize;
                     let dx = xi - x[j];
@@ -122,7 +128,12 @@ pub fn forces<const D: usize, K: KernelShape>(
                     }
                     let r = r2.sqrt();
                     let hij = 0.5 * (hi + h[j]);
-                    let grad = dx * (K::dw_dr(r, hij, D) / r);
+                    let dw_dr = K::dw_dr(r, hij, D);
+                    let grad = dx * (dw_dr / r);
+                    if let Some(k) = &cond {
+                        let rho_mean = 0.5 * (rhoi + rho[j]);
+                        cond_de += m[j] * k.de(e[i] - e[j], pr[i] - pr[j], rho_mean, dw_dr);
+                    }
                     let dv = vi - v[j];
                     let vdotr = dv.dot(&dx);
                     let vdw = dv.dot(&grad);
@@ -153,7 +164,7 @@ pub fn forces<const D: usize, K: KernelShape>(
                     s.vrel_max = s.vrel_max.max(dv.norm_squared());
                 }
                 s.vrel_max = s.vrel_max.sqrt();
-                s.de = pi_rho2 * vdw_sum + 0.5 * visc_de;
+                s.de = pi_rho2 * vdw_sum + 0.5 * visc_de + cond_de;
                 s.drho = vdw_sum;
                 s
             })

@@ -299,6 +299,10 @@ fn ghost_sums<const D: usize, K: KernelShape>(
             s.mu_max = s.mu_max.max(-mu);
         }
         let mj = p.m[j];
+        if let (Some(k), None) = (&opt.conductivity, st) {
+            let rho_mean = 0.5 * (rhoi + p.rho[j]);
+            s.de += mj * k.de(p.e[i] - p.e[j], p.p[i] - p.p[j], rho_mean, K::dw_dr(r, hij, D));
+        }
         let ti = sig_ii * grad;
         let force = ti + sig_g * grad - grad * pij;
         s.a += force * mj;

@@ -29,6 +29,7 @@ fn momentum_rate<const D: usize, K: breakup::sph::kernel::KernelShape>() -> (f64
         variable_h: false,
         integrate_h: false,
         interface: Default::default(),
+        conductivity: None,
     };
     forces::<D, K>(&mut p, &nl, &opt);
     let mut total = Vector::<D>::zeros();
@@ -139,6 +140,7 @@ fn solid_forces_conserve_momentum_and_energy_with_correction_and_contact() {
                 variable_h: false,
                 integrate_h: false,
                 interface,
+                conductivity: None,
             };
             let solid = SolidOptions {
                 corrected_gradient: corrected,
@@ -204,6 +206,7 @@ fn solid_energy_rate_is_p_dv_work_in_both_interface_forms() {
             variable_h: false,
             integrate_h: false,
             interface,
+            conductivity: None,
         };
         let solid = SolidOptions {
             corrected_gradient: false,
