@@ -17,7 +17,7 @@
 //!   (1 − u)⁸ (1 + 8u + 25u² + 32u³), σ = 39/(14π), 1365/(512π).
 //! - Quintic B-spline (Morris, Fox & Zhu 1997, J. Comput. Phys. 136, 214), support 3h_M
 //!   rescaled to 2h (s = 3q/2): f = (3 − s)⁵ − 6 (2 − s)⁵ + 15 (1 − s)⁵ (each term where
-//!   positive), σ = 1.5^D × (1/120, 7/(478π), 3/(359π)).
+//!   positive), σ = 1.5^D × (1/120, 7/(478π), 1/(120π)).
 //!
 //! Neighbour numbers: all supports are 2h, so a particle on a lattice of spacing Δx sees
 //! N = 4 h/Δx neighbours in 1D, π (2h/Δx)² in 2D and (4π/3)(2h/Δx)³ in 3D, whatever the
@@ -279,7 +279,7 @@ impl KernelShape for QuinticSpline {
         match dim {
             1 => 1.5 / 120.0,
             2 => 2.25 * 7.0 / (478.0 * PI),
-            _ => 3.375 * 3.0 / (359.0 * PI),
+            _ => 3.375 / (120.0 * PI),
         }
     }
     #[inline(always)]
@@ -346,13 +346,19 @@ mod tests {
                 assert!((i - 1.0).abs() < 1e-6, "{name} dim {dim}: {i}");
                 assert_eq!(K::w(2.0, 1.0, dim), 0.0);
                 assert!(K::dw_dr(2.0, 1.0, dim).abs() < 1e-15);
-                assert!(K::dw_dr(1e-9, 1.0, dim).abs() < 1e-6, "{name}: flat at the centre");
+                assert!(
+                    K::dw_dr(1e-9, 1.0, dim).abs() < 1e-6,
+                    "{name}: flat at the centre"
+                );
                 for &q in &[0.1, 0.5, 0.66, 0.67, 0.99, 1.01, 1.33, 1.34, 1.5, 1.9] {
                     let (h, d) = (0.5, 1e-7);
                     let r = q * h;
                     let fd = (K::w(r + d, h, dim) - K::w(r - d, h, dim)) / (2.0 * d);
                     let an = K::dw_dr(r, h, dim);
-                    assert!((fd - an).abs() < 1e-5 * fd.abs().max(1.0), "{name} q {q}: {fd} vs {an}");
+                    assert!(
+                        (fd - an).abs() < 1e-5 * fd.abs().max(1.0),
+                        "{name} q {q}: {fd} vs {an}"
+                    );
                     assert!(an <= 0.0, "{name} decreasing");
                 }
             }

@@ -228,7 +228,11 @@ pub fn add_ghost_forces<const D: usize, K: KernelShape>(
 }
 
 /// σ_k/ρ_k² of particle k (−p/ρ² I without strength).
-fn sigma_over_rho2<const D: usize>(p: &Particles<D>, st: Option<&StressFields<D>>, k: usize) -> Matrix<D> {
+fn sigma_over_rho2<const D: usize>(
+    p: &Particles<D>,
+    st: Option<&StressFields<D>>,
+    k: usize,
+) -> Matrix<D> {
     let sig = match st {
         Some(st) => effective_stress(p.p[k], &st.s[k], st.damage[k]),
         None => -Matrix::<D>::identity() * p.p[k],
@@ -301,7 +305,13 @@ fn ghost_sums<const D: usize, K: KernelShape>(
         let mj = p.m[j];
         if let (Some(k), None) = (&opt.conductivity, st) {
             let rho_mean = 0.5 * (rhoi + p.rho[j]);
-            s.de += mj * k.de(p.e[i] - p.e[j], p.p[i] - p.p[j], rho_mean, K::dw_dr(r, hij, D));
+            s.de += mj
+                * k.de(
+                    p.e[i] - p.e[j],
+                    p.p[i] - p.p[j],
+                    rho_mean,
+                    K::dw_dr(r, hij, D),
+                );
         }
         let ti = sig_ii * grad;
         let force = ti + sig_g * grad - grad * pij;

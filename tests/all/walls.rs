@@ -14,36 +14,41 @@ fn scene(text: &str) -> deck::Scene {
 
 fn run<const D: usize>(text: &str, steps: usize) -> Simulation<D> {
     let sc = scene(text);
-    let mut sim =
-        Simulation::<D>::new(sc.particles::<D>().unwrap(), sc.materials.clone(), sc.sph_options())
-            .unwrap();
+    let mut sim = Simulation::<D>::new(
+        sc.particles::<D>().unwrap(),
+        sc.materials.clone(),
+        sc.sph_options(),
+    )
+    .unwrap();
     for _ in 0..steps {
         sim.step(f64::INFINITY).unwrap();
     }
     sim
 }
 
-/// Sorted (position, velocity, density) rows of the particles on the positive side of the last
-/// axis.
+/// (position, velocity, density) rows of the particles of body 0 (the matter both runs share),
+/// in id order.
 fn upper<const D: usize>(sim: &Simulation<D>) -> Vec<(Vec<f64>, Vec<f64>, f64)> {
     let p = &sim.particles;
-    let mut rows: Vec<_> = (0..p.len())
-        .filter(|&i| p.x[i][D - 1] > 0.0)
-        .map(|i| (p.x[i].as_slice().to_vec(), p.v[i].as_slice().to_vec(), p.rho[i]))
-        .collect();
-    rows.sort_by(|a, b| {
-        for k in (0..D).rev() {
-            let c = a.0[k].total_cmp(&b.0[k]);
-            if c.is_ne() {
-                return c;
-            }
-        }
-        std::cmp::Ordering::Equal
-    });
-    rows
+    let mut idx: Vec<usize> = (0..p.len()).filter(|&i| p.body[i] == 0).collect();
+    idx.sort_by_key(|&i| p.id[i]);
+    idx.iter()
+        .map(|&i| {
+            (
+                p.x[i].as_slice().to_vec(),
+                p.v[i].as_slice().to_vec(),
+                p.rho[i],
+            )
+        })
+        .collect()
 }
 
-fn compare<const D: usize>(mirror: &Simulation<D>, wall: &Simulation<D>, scale_x: f64, scale_v: f64) {
+fn compare<const D: usize>(
+    mirror: &Simulation<D>,
+    wall: &Simulation<D>,
+    scale_x: f64,
+    scale_v: f64,
+) {
     let (a, b) = (upper(mirror), upper(wall));
     assert_eq!(a.len(), b.len());
     let (mut dx, mut dv, mut drho) = (0.0f64, 0.0f64, 0.0f64);
@@ -106,7 +111,11 @@ fn free_slip_wall_is_the_mirror_body_in_1d_gas() {
         let e0 = 0.5 * 0.5 * 1.0; // ½ m v² of the half at rest density 1, |v| = 1
         let e = wall.energy();
         println!("{density}: E = {:.12} (start {e0})", e.total);
-        assert!((e.total - e0).abs() < 2e-3 * e0, "energy {} vs {e0}", e.total);
+        assert!(
+            (e.total - e0).abs() < 2e-3 * e0,
+            "energy {} vs {e0}",
+            e.total
+        );
     }
 }
 

@@ -26,8 +26,11 @@ pub const PLATEAU_TOLERANCE: f64 = 0.05;
 const FULL: &[f64] = &[4.0, 2.0, 1.0, 0.5];
 const QUICK: &[f64] = &[4.0, 2.0];
 
+/// Deck edits: (key path, value).
+type Edits = Vec<(&'static str, toml::Value)>;
+
 /// The switches measured alone at 400 particles: label and deck edits.
-fn switches() -> Vec<(&'static str, Vec<(&'static str, toml::Value)>)> {
+fn switches() -> Vec<(&'static str, Edits)> {
     let kernel = |name: &str, h_over_dx: f64| {
         vec![
             ("sph.kernel", toml::Value::String(name.into())),
@@ -89,10 +92,8 @@ pub fn run(level: Level) -> Result<Vec<Row>, ValidateError> {
     let (lo, hi) = (0.05, 0.8 * xs);
     let mut rows = Vec::new();
     let fs = if level == Level::Full { FULL } else { QUICK };
-    let mut runs: Vec<(String, f64, Vec<(&str, toml::Value)>)> = fs
-        .iter()
-        .map(|&f| (String::new(), f, Vec::new()))
-        .collect();
+    let mut runs: Vec<(String, f64, Edits)> =
+        fs.iter().map(|&f| (String::new(), f, Vec::new())).collect();
     if level == Level::Full {
         for (label, edits) in switches() {
             runs.push((label.to_string(), 1.0, edits));
