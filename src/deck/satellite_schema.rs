@@ -53,6 +53,11 @@ pub struct SatelliteSection {
     /// Break thresholds `[force N, torque N m]` by joint name, replacing the sidecar's.
     #[serde(default)]
     pub joint_thresholds: BTreeMap<String, (f64, f64)>,
+    /// Response time of every joint (time), replacing the sidecar's response times: the break
+    /// thresholds apply to the joint loads low-pass filtered over it
+    /// ([`crate::rigid::rigid_world::weld::failure`]).
+    #[serde(default, deserialize_with = "de::opt_time")]
+    pub joint_response_time: Option<f64>,
 }
 
 /// Default wake radius as a multiple of the largest impactor extent: a hypervelocity hole in

@@ -160,9 +160,10 @@ pub struct JointBreak {
     pub name: String,
     /// Its bodies.
     pub bodies: (BodyId, BodyId),
-    /// Reaction force it carried in the step it broke, N.
+    /// Reaction force that broke it, N: its step loads filtered over its response time
+    /// ([`crate::rigid::rigid_world::weld::failure`]; the step's own with τ = 0).
     pub force: f64,
-    /// Reaction torque it carried in the step it broke, N m.
+    /// Reaction torque that broke it, N m (filtered likewise).
     pub torque: f64,
     /// Time at the end of that step, s.
     pub time: f64,
@@ -227,6 +228,14 @@ pub enum RigidError {
         name: String,
         /// The missing body.
         body: BodyId,
+    },
+    /// A joint setting out of range (a negative response time) or an unknown joint.
+    #[error("joint `{name}`: {why}")]
+    InvalidJoint {
+        /// The joint.
+        name: String,
+        /// What is wrong.
+        why: String,
     },
 }
 

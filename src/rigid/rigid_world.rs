@@ -21,9 +21,10 @@
 //! ([`weld`]). A revolute joint is a rapier impulse joint: rapier solves a step as
 //! `num_solver_iterations` substeps and keeps the last substep's joint impulse, so its reaction
 //! is impulse / (dt / substeps) (measured: a spinning pair reads 1/4 of its centripetal force
-//! with impulse / dt at 4 substeps). A joint whose force or torque magnitude exceeds its
-//! threshold is removed and reported as a [`JointBreak`] (the load it carried in the step it
-//! broke), and its weld splits.
+//! with impulse / dt at 4 substeps). A joint whose force or torque, low-pass filtered over its
+//! response time ([`weld::failure`]: a µs pulse counts by its impulse, a quasi-static load by
+//! its force), exceeds its threshold is removed and reported as a [`JointBreak`] (the filtered
+//! load that broke it), and its weld splits.
 
 use super::body_desc::check_mass;
 use super::{
@@ -83,6 +84,10 @@ struct JointEntry {
     intact: bool,
     /// The load (N, N m) a fixed joint carried in the last step.
     load: (f64, f64),
+    /// Time constant τ of the low pass the thresholds apply to, s ([`weld::failure`]).
+    response_time: f64,
+    /// The step loads filtered over `response_time` (joint axes).
+    effective: weld::failure::Filtered,
 }
 
 /// Filters contacts between colliders of one assembly (user data's high 64 bits).
@@ -355,8 +360,9 @@ impl RigidWorld {
     fn break_joints(&mut self, dt: f64) -> Vec<JointBreak> {
         let mut out = Vec::new();
         let mut split = Vec::new();
+        self.filter_revolute_loads(dt);
         for k in 0..self.joints.len() {
-            let Some((force, torque)) = self.joint_reaction(JointId(k), dt) else {
+            let Some((force, torque)) = self.joint_effective_load(JointId(k)) else {
                 continue;
             };
             let j = &mut self.joints[k];

@@ -12,12 +12,15 @@
 //!   [`SatelliteOptions::link_overrides`]; a link without one is an error.
 //! - Joints: fixed and revolute/continuous; break thresholds from
 //!   [`SatelliteOptions::joint_thresholds`], else `<limit effort="…">` as the force threshold
-//!   (0 or absent: unbreakable).
+//!   (0 or absent: unbreakable); the thresholds apply to the loads filtered over each joint's
+//!   response time ([`SatelliteOptions::joint_response_time`], default
+//!   [`DEFAULT_RESPONSE_TIME`]).
 //!
 //! Every error ([`SatelliteError`]) names the file and the element; no input panics.
 
 use super::body_desc::inertia_problem;
 use super::link_shape::{collider_shape, iso, shape, shape_axes};
+use super::rigid_world::weld::failure::DEFAULT_RESPONSE_TIME;
 use super::{BodyDesc, BodyKind, ColliderDesc, JointDesc, JointKind, LinkShape, SatelliteError};
 use super::{BodyId, JointId, RigidWorld};
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
@@ -47,6 +50,25 @@ pub struct SatelliteOptions {
     /// Break thresholds (force N, torque N m) by joint name, replacing `<limit effort>`.
     #[serde(default)]
     pub joint_thresholds: BTreeMap<String, (f64, f64)>,
+    /// Response time τ of every joint, s: the thresholds apply to the loads low-pass filtered
+    /// over τ ([`crate::rigid::rigid_world::weld::failure`]); default
+    /// [`DEFAULT_RESPONSE_TIME`]; 0 breaks on the step's force.
+    #[serde(default)]
+    pub joint_response_time: Option<f64>,
+    /// Response times by joint name, s, replacing `joint_response_time`.
+    #[serde(default)]
+    pub joint_response_times: BTreeMap<String, f64>,
+}
+
+impl SatelliteOptions {
+    /// The response time of joint `name`, s.
+    pub fn response_time(&self, name: &str) -> f64 {
+        self.joint_response_times
+            .get(name)
+            .copied()
+            .or(self.joint_response_time)
+            .unwrap_or(DEFAULT_RESPONSE_TIME)
+    }
 }
 
 impl SatelliteOptions {
@@ -277,6 +299,9 @@ pub fn load_str(
                 max_torque,
             })
             .map_err(world_err)?;
+        world
+            .set_joint_response_time(id, options.response_time(&j.name))
+            .map_err(world_err)?;
         joints.insert(j.name.clone(), id);
     }
     Ok(Satellite {
@@ -354,6 +379,7 @@ fn check_options(
         file: file.into(),
         why,
     };
+    let all = String::new();
     for (name, o) in &options.link_overrides {
         if !robot.links.iter().any(|l| &l.name == name) {
             return Err(err(format!("link_overrides names unknown link `{name}`")));
@@ -379,6 +405,22 @@ fn check_options(
             return Err(err(format!(
                 "joint `{name}`: thresholds ({fm} N, {tm} N m) must be positive"
             )));
+        }
+    }
+    let times = options.joint_response_times.iter();
+    for (name, &tau) in times.chain(options.joint_response_time.as_ref().map(|t| (&all, t))) {
+        if name != &all && !robot.joints.iter().any(|j| &j.name == name) {
+            return Err(err(format!(
+                "joint_response_times names unknown joint `{name}`"
+            )));
+        }
+        if !(tau >= 0.0 && tau.is_finite()) {
+            let key = if name == &all {
+                "joint_response_time".to_string()
+            } else {
+                format!("joint_response_times.{name}")
+            };
+            return Err(err(format!("{key} = {tau}: expected a time >= 0 in s")));
         }
     }
     Ok(())

@@ -95,6 +95,14 @@ pub(super) fn check_satellite(
         }
     }
     options.joint_thresholds.extend(s.joint_thresholds.clone());
+    if let Some(tau) = s.joint_response_time {
+        if !(tau >= 0.0 && tau.is_finite()) {
+            let key = "satellite.joint_response_time";
+            return Err(err(file, key, "a time >= 0", tau));
+        }
+        options.joint_response_time = Some(tau);
+        options.joint_response_times.clear();
+    }
     let position = vec3(file, "satellite.position", &s.position)?;
     let rpy = vec3(file, "satellite.orientation", &s.orientation)?;
     let placement = Placement {

@@ -37,7 +37,8 @@ pub const MAGIC: &[u8; 8] = b"BRKRIGID";
 /// The version of the saved layout this build writes and reads. A change of rapier's or our
 /// serialised structures (a dependency update) is a new version: blobs are not portable across
 /// builds that serialise differently, and the restore refuses them instead of misreading them.
-pub const VERSION: u32 = 2;
+/// Version 3: joints carry their response time and filtered load.
+pub const VERSION: u32 = 3;
 
 const HEADER: usize = 8 + 4 + 8 + 4;
 

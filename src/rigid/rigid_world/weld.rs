@@ -18,6 +18,9 @@
 //! left out of the joint loads). The sums run over a spanning tree of each weld (a URDF is a
 //! tree); a fixed joint that closes a loop carries no computed load.
 //!
+//! **Failure** ([`failure`]): the thresholds apply to these loads low-pass filtered over the
+//! joint's response time, so a µs pulse counts by its impulse and a slow pull by its force.
+//!
 //! **Breaking** a joint splits its weld into connected parts, each carried by the rapier body of
 //! one of its parts (the weld's own if it has it, else a fixed part's, else the lowest id's),
 //! with the weld's velocity field v + ω × r: mass, momentum and angular momentum are unchanged.
@@ -433,10 +436,19 @@ impl RigidWorld {
                     .translation
                     .vector;
                 let torque = r.1 - anchor.cross(&r.0);
-                self.joints[k].load = (r.0.norm() / dt, torque.norm() / dt);
+                let to_joint = (self.part_pose(j.bodies.0 .0) * j.frame1)
+                    .rotation
+                    .inverse();
+                let j = &mut self.joints[k];
+                j.load = (r.0.norm() / dt, torque.norm() / dt);
+                let (f, t) = (to_joint * r.0 / dt, to_joint * torque / dt);
+                j.effective.advance(f, t, dt, j.response_time);
             }
             for k in loops {
-                self.joints[k].load = (0.0, 0.0);
+                let j = &mut self.joints[k];
+                j.load = (0.0, 0.0);
+                j.effective
+                    .advance(Vector3::zeros(), Vector3::zeros(), dt, j.response_time);
             }
         }
     }
@@ -510,8 +522,11 @@ pub(super) fn entry(desc: &crate::rigid::JointDesc) -> JointEntry {
         max_torque: desc.max_torque,
         intact: true,
         load: (0.0, 0.0),
+        response_time: 0.0,
+        effective: Default::default(),
     }
 }
 
+pub mod failure;
 #[cfg(test)]
 mod tests;
