@@ -5,8 +5,10 @@
 //!                                                               └─> distributions ──> plots (PNG)
 //! sbm: the NASA Standard Breakup Model on its own (`breakup sbm`) and as the curve beside every
 //! distribution; report: `report.json`, `debris.csv` and `plots/` of a run (`breakup report`).
+//! ble: the NASA JSC Whipple-shield ballistic-limit equation, the curve beside shield matrices.
 //! ```
 
+pub mod ble;
 pub mod catalogue;
 pub mod distributions;
 pub mod plots;
@@ -47,6 +49,16 @@ pub enum AnalysisError {
         file: PathBuf,
         /// What disagrees.
         reason: String,
+    },
+    /// An input out of its range (a negative thickness given to an empirical equation).
+    #[error("{what}: expected {expected}, found {found}")]
+    Input {
+        /// The quantity.
+        what: String,
+        /// What it must be.
+        expected: String,
+        /// Its value.
+        found: f64,
     },
     /// A plot could not be drawn or written.
     #[error("cannot draw {file}: {reason}")]
