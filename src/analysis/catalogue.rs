@@ -55,6 +55,9 @@ pub struct ParticleCloud<const D: usize> {
     /// The rigid body each particle is frozen in plus one (0: SPH), when the run had a
     /// `[handover]` (snapshot dataset `frozen_body`).
     pub frozen_body: Option<Vec<u32>>,
+    /// Boundary particles (1: fixed to a rigid body, whose matter they stand for), when the
+    /// snapshot has the `fixed` dataset.
+    pub fixed: Option<Vec<u32>>,
 }
 
 impl<const D: usize> ParticleCloud<D> {
@@ -103,7 +106,33 @@ impl<const D: usize> ParticleCloud<D> {
                 Some(FieldData::U32(v)) if v.len() == n => Some(v.clone()),
                 _ => None,
             },
+            fixed: match frame.field("fixed") {
+                Some(FieldData::U32(v)) if v.len() == n => Some(v.clone()),
+                _ => None,
+            },
         })
+    }
+
+    /// The cloud without its boundary particles (their mass is their rigid body's).
+    pub fn without_fixed(self) -> Self {
+        let Some(fixed) = &self.fixed else {
+            return self;
+        };
+        let keep: Vec<usize> = (0..self.len()).filter(|&i| fixed[i] == 0).collect();
+        let pick = |v: &[f64]| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+        ParticleCloud {
+            id: keep.iter().map(|&i| self.id[i]).collect(),
+            material: keep.iter().map(|&i| self.material[i]).collect(),
+            x: keep.iter().map(|&i| self.x[i]).collect(),
+            v: keep.iter().map(|&i| self.v[i]).collect(),
+            m: pick(&self.m),
+            rho: pick(&self.rho),
+            e: pick(&self.e),
+            damage: self.damage.as_deref().map(pick),
+            frozen_body: (self.frozen_body.as_ref())
+                .map(|fb| keep.iter().map(|&i| fb[i]).collect()),
+            fixed: None,
+        }
     }
 
     /// Number of particles.
@@ -138,6 +167,19 @@ pub struct CatalogueSettings {
     pub frame_velocity_m_s: Vec<f64>,
     /// Deck names of the materials, by index.
     pub material_names: Vec<String>,
+}
+
+/// What a catalogue record is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FragmentKind {
+    /// SPH particles (some may be frozen, not all in one body).
+    Sph,
+    /// Particles all frozen in one rigid body (a handed-over fragment).
+    Frozen,
+    /// An intact satellite component still rigid (links on unbroken joints,
+    /// [`super::components`]): no particles.
+    Component,
 }
 
 /// One fragment.
@@ -179,6 +221,13 @@ pub struct FragmentRecord {
     /// The rigid body the whole fragment is frozen in (its state is the body's: velocity of
     /// the centre of mass, the body's velocity field), or `None` for SPH matter.
     pub rigid_body: Option<u32>,
+    /// SPH, frozen or intact component.
+    pub kind: FragmentKind,
+    /// Where most of its mass comes from: a deck body, `satellite` (matter woken from the
+    /// satellite's links) or, for a component, its links joined by `+` (empty: not assigned).
+    pub origin: String,
+    /// Its mass by origin, kg (empty for a component: all of it is `origin`).
+    pub origin_kg: BTreeMap<String, f64>,
 }
 
 /// Particle indices of each fragment (counting sort of the labels; index order within each).
@@ -286,6 +335,10 @@ pub fn catalogue<const D: usize>(
                 .damage
                 .as_ref()
                 .map(|d| idx.iter().map(|&i| d[i]).fold(f64::NEG_INFINITY, f64::max));
+            let rigid_body = cloud.frozen_body.as_ref().and_then(|fb| {
+                let b = fb[idx[0]];
+                (b > 0 && idx.iter().all(|&i| fb[i] == b)).then_some(b - 1)
+            });
             FragmentRecord {
                 id: id as u32,
                 particles: idx.len(),
@@ -303,20 +356,25 @@ pub fn catalogue<const D: usize>(
                 max_damage,
                 mean_internal_energy_j_per_kg: w(&|i| cloud.e[i]),
                 below_resolution: idx.len() < s.min_particles,
-                rigid_body: cloud.frozen_body.as_ref().and_then(|fb| {
-                    let b = fb[idx[0]];
-                    (b > 0 && idx.iter().all(|&i| fb[i] == b)).then_some(b - 1)
-                }),
+                rigid_body,
+                kind: if rigid_body.is_some() {
+                    FragmentKind::Frozen
+                } else {
+                    FragmentKind::Sph
+                },
+                origin: String::new(),
+                origin_kg: BTreeMap::new(),
             }
         })
         .collect()
 }
 
 /// The header of `debris.csv`.
-pub const CSV_HEADER: &str = "id,particles,mass_kg,lc_m,area_m2,am_m2_per_kg,dv_m_s,azimuth_deg,elevation_deg,cx_m,cy_m,cz_m,vx_m_s,vy_m_s,vz_m_s,max_damage,mean_internal_energy_j_per_kg,below_resolution,composition,rigid_body";
+pub const CSV_HEADER: &str = "id,particles,mass_kg,lc_m,area_m2,am_m2_per_kg,dv_m_s,azimuth_deg,elevation_deg,cx_m,cy_m,cz_m,vx_m_s,vy_m_s,vz_m_s,max_damage,mean_internal_energy_j_per_kg,below_resolution,composition,rigid_body,kind,origin";
 
 /// `debris.csv`: one row per fragment (missing components and damage left empty; composition
-/// as `name=kg` pairs separated by `;`; `rigid_body` empty for SPH matter).
+/// as `name=kg` pairs separated by `;`; `rigid_body` empty for SPH matter; `kind` sph, frozen or
+/// component; `origin` the dominant origin).
 pub fn to_csv(fragments: &[FragmentRecord]) -> String {
     let mut out = String::from(CSV_HEADER);
     out.push('\n');
@@ -328,7 +386,7 @@ pub fn to_csv(fragments: &[FragmentRecord]) -> String {
             .map(|(k, v)| format!("{k}={v:e}"))
             .collect();
         out.push_str(&format!(
-            "{},{},{:e},{:e},{:e},{:e},{:e},{:.3},{:.3},{},{},{},{},{},{},{},{:e},{},{},{}\n",
+            "{},{},{:e},{:e},{:e},{:e},{:e},{:.3},{:.3},{},{},{},{},{},{},{},{:e},{},{},{},{},{}\n",
             f.id,
             f.particles,
             f.mass_kg,
@@ -349,6 +407,12 @@ pub fn to_csv(fragments: &[FragmentRecord]) -> String {
             f.below_resolution,
             composition.join(";"),
             f.rigid_body.map(|b| b.to_string()).unwrap_or_default(),
+            match f.kind {
+                FragmentKind::Sph => "sph",
+                FragmentKind::Frozen => "frozen",
+                FragmentKind::Component => "component",
+            },
+            f.origin,
         ));
     }
     out

@@ -10,6 +10,7 @@
 
 pub mod ble;
 pub mod catalogue;
+pub mod components;
 pub mod distributions;
 pub mod plots;
 pub mod report;

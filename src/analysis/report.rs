@@ -6,8 +6,16 @@
 //! names and reference densities, which body each particle came from, and `[output] extrusion`.
 //! The event is read from the first snapshot (t = 0): the target is the body of largest mass,
 //! the projectile the other body of largest kinetic energy in the target's centre-of-mass frame,
-//! and the impact speed their centre-of-mass speed difference. These give the SBM collision
-//! ([`super::sbm::Collision`]) whose curves the distributions carry.
+//! and the impact speed their centre-of-mass speed difference. A deck with a `[satellite]` is an
+//! impact on the satellite: the target is the satellite (its URDF mass and velocity, rigid or
+//! not), the projectile the deck body of largest kinetic energy in its frame, and the intact
+//! components its rigid world still carries join the catalogue ([`super::components`]). These
+//! give the SBM collision ([`super::sbm::Collision`]) whose curves the distributions carry.
+//!
+//! Every record names its origin (a deck body, `satellite` for woken matter, or a component's
+//! links); the totals give the target's mass in the catalogue, its largest piece, the fraction
+//! of its mass in the other pieces, and the count of resolved fragments at or above the
+//! smallest size the resolution can claim, the kernel support 2h of the coarsest lattice.
 //!
 //! In 1D and 2D, masses are multiplied by extrusion^(3 − D), with the extrusion thickness from
 //! the deck or, by default, the projectile's largest extent (its diameter for a disk); the
@@ -15,6 +23,7 @@
 //! which the report's notes say.
 
 use super::catalogue::{self, CatalogueSettings, FragmentRecord, ParticleCloud};
+use super::components::{components, rigid_record, satellite_target};
 use super::distributions::{distributions, Distributions};
 use super::sbm::{Collision, ParentKind, SbmSummary};
 use super::{plots, AnalysisError};
@@ -104,6 +113,22 @@ pub struct Totals {
     pub ejecta_mean_dv_m_s: f64,
     /// Mass-weighted mean |Δv| of all matter, m/s.
     pub mean_dv_m_s: f64,
+    /// Target mass of the event (the satellite's URDF mass, or the target body's), kg.
+    pub target_mass_kg: f64,
+    /// Target matter in the catalogue, kg (its mass less what left the report's view).
+    pub target_in_catalogue_kg: f64,
+    /// The record holding the most target matter: its target mass, kg.
+    pub largest_target_piece_kg: f64,
+    /// That over the target mass (a complete fragmentation is well below 1/2).
+    pub largest_target_piece_fraction: f64,
+    /// Target matter in every other record over the target mass.
+    pub target_fragment_mass_fraction: f64,
+    /// Smallest size the resolution can claim: the kernel support 2h of the coarsest lattice, m.
+    pub resolved_lc_m: f64,
+    /// Resolved records (intact components included) with Lc ≥ `resolved_lc_m`.
+    pub count_above_resolved_lc: usize,
+    /// Of those, the ones whose matter is mostly the target's.
+    pub target_count_above_resolved_lc: usize,
 }
 
 /// Settings the report was built with.
@@ -222,7 +247,7 @@ fn build<const D: usize>(
     }
     .ok_or_else(|| missing("any output"))?;
     let initial = ParticleCloud::<D>::from_frame(first, file)?;
-    let cloud = ParticleCloud::<D>::from_frame(frame, file)?;
+    let cloud = ParticleCloud::<D>::from_frame(frame, file)?.without_fixed();
 
     // Which body each particle came from: the deck's lattice, by particle id.
     let laid = scene.particles::<D>()?;
@@ -256,13 +281,23 @@ fn build<const D: usize>(
             }
         })
         .collect();
-    let target = (0..nbodies)
+    let largest = (0..nbodies)
         .max_by(|&a, &b| stats[a].0.total_cmp(&stats[b].0).then(b.cmp(&a)))
         .ok_or_else(|| missing("bodies in the deck"))?;
-    let v_t = stats[target].1;
+    let sat = if D == 3 {
+        satellite_target(scene)?
+    } else {
+        None
+    };
+    // The target: the satellite (no deck body is), else the heaviest body.
+    let target = sat.is_none().then_some(largest);
+    let v_t = match &sat {
+        Some(s) => Vector::<D>::from_iterator(s.velocity.iter().copied()),
+        None => stats[largest].1,
+    };
     let ke = |b: usize| 0.5 * stats[b].0 * (stats[b].1 - v_t).norm_squared();
     let projectile = (0..nbodies)
-        .filter(|&b| b != target && stats[b].0 > 0.0)
+        .filter(|&b| Some(b) != target && stats[b].0 > 0.0)
         .max_by(|&a, &b| ke(a).total_cmp(&ke(b)).then(b.cmp(&a)));
     let name = |b: usize| {
         scene
@@ -273,7 +308,7 @@ fn build<const D: usize>(
         (3, _) => (1.0, "none (3D)".to_string()),
         (_, Some(e)) => (e, "deck [output] extrusion".to_string()),
         (_, None) => {
-            let b = projectile.unwrap_or(target);
+            let b = projectile.unwrap_or(largest);
             (
                 stats[b].2,
                 format!("largest extent of body {:?} (default)", name(b)),
@@ -284,7 +319,8 @@ fn build<const D: usize>(
     let (m_p, speed) = projectile.map_or((0.0, 0.0), |b| {
         (stats[b].0 * scale, (stats[b].1 - v_t).norm())
     });
-    let collision = Collision::new(stats[target].0 * scale, m_p, speed);
+    let target_mass = sat.as_ref().map_or(stats[largest].0 * scale, |s| s.mass_kg);
+    let collision = Collision::new(target_mass, m_p, speed);
 
     let damage = cloud.damage.as_deref();
     let rho0: Vec<f64> = cloud
@@ -310,15 +346,62 @@ fn build<const D: usize>(
         frame_velocity_m_s: v_t.iter().copied().collect(),
         material_names: scene.material_names.clone(),
     };
-    let fragments = catalogue::catalogue(&cloud, &found.label, found.count, &settings);
+    let mut fragments = catalogue::catalogue(&cloud, &found.label, found.count, &settings);
+    // Origins: a deck-laid particle's body, else matter woken from the satellite.
+    let origin = |i: usize| match body_of.get(cloud.id[i] as usize) {
+        Some(&b) if (b as usize) < nbodies => name(b as usize),
+        _ => "satellite".to_string(),
+    };
+    for (f, idx) in fragments
+        .iter_mut()
+        .zip(catalogue::members(&found.label, found.count))
+    {
+        for i in idx {
+            *f.origin_kg.entry(origin(i)).or_insert(0.0) += cloud.m[i] * scale;
+        }
+        f.origin = f
+            .origin_kg
+            .iter()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or(String::new(), |(k, _)| k.clone());
+    }
+    if let Some(s) = &sat {
+        let dir = file.parent().unwrap_or(Path::new("."));
+        let v3 = nalgebra::Vector3::from_iterator(v_t.iter().copied());
+        let frame3 = components(s, &rigid_record(dir), frame, file, v3, found.count as u32)?;
+        fragments.extend(frame3);
+    }
     let dists = distributions(&fragments, &collision, opts.parent);
 
     let mass_of = |f: &[&FragmentRecord]| f.iter().map(|x| x.mass_kg).sum::<f64>();
     let mean_dv =
         |f: &[&FragmentRecord]| f.iter().map(|x| x.mass_kg * x.dv_m_s).sum::<f64>() / mass_of(f);
-    let all: Vec<&FragmentRecord> = fragments.iter().collect();
+    let mut all: Vec<&FragmentRecord> = fragments.iter().collect();
+    all.sort_by(|a, b| b.mass_kg.total_cmp(&a.mass_kg));
     let total = mass_of(&all);
-    let largest = fragments.first().map_or(0.0, |f| f.mass_kg);
+    let heaviest = all.first().map_or(0.0, |f| f.mass_kg);
+    let target_name = match target {
+        Some(b) => name(b),
+        None => "satellite".to_string(),
+    };
+    let of_target = |f: &FragmentRecord| match f.kind {
+        catalogue::FragmentKind::Component => f.mass_kg,
+        _ => f.origin_kg.get(&target_name).copied().unwrap_or(0.0),
+    };
+    let in_catalogue: f64 = fragments.iter().map(of_target).sum();
+    let largest_piece = fragments.iter().map(of_target).fold(0.0, f64::max);
+    let coarsest = scene
+        .deck
+        .bodies
+        .iter()
+        .map(|b| b.spacing)
+        .chain(scene.satellite.as_ref().map(|s| s.wake.spacing))
+        .fold(0.0, f64::max);
+    let resolved_lc = 2.0 * scene.deck.sph.h_over_dx * coarsest;
+    let claimed: Vec<&FragmentRecord> = fragments
+        .iter()
+        .filter(|f| !f.below_resolution && f.lc_m >= resolved_lc)
+        .collect();
     let unresolved: Vec<&FragmentRecord> =
         fragments.iter().filter(|f| f.below_resolution).collect();
     let totals = Totals {
@@ -328,10 +411,21 @@ fn build<const D: usize>(
         fragments: found.count,
         resolved_fragments: found.count - unresolved.len(),
         unresolved_mass_kg: mass_of(&unresolved),
-        largest_fragment_kg: largest,
-        largest_fragment_fraction: largest / total,
+        largest_fragment_kg: heaviest,
+        largest_fragment_fraction: heaviest / total,
         ejecta_mean_dv_m_s: mean_dv(&all[1.min(all.len())..]),
         mean_dv_m_s: mean_dv(&all),
+        target_mass_kg: target_mass,
+        target_in_catalogue_kg: in_catalogue,
+        largest_target_piece_kg: largest_piece,
+        largest_target_piece_fraction: largest_piece / target_mass,
+        target_fragment_mass_fraction: (in_catalogue - largest_piece) / target_mass,
+        resolved_lc_m: resolved_lc,
+        count_above_resolved_lc: claimed.len(),
+        target_count_above_resolved_lc: claimed
+            .iter()
+            .filter(|f| of_target(f) > 0.5 * f.mass_kg)
+            .count(),
     };
     let mut notes = vec![
         "NASA SBM: Johnson et al. 2001 (Adv. Space Res. 28(9)), as in esa/NASA-breakup-model-cpp"
@@ -339,6 +433,14 @@ fn build<const D: usize>(
         "Particles below the density or damage gate are singletons, counted as unresolved fragments"
             .to_string(),
     ];
+    if let Some(s) = &sat {
+        notes.push(format!(
+            "Target: satellite `{}` ({:.6} kg, URDF), rigid or not; its woken matter is origin \
+             `satellite`; intact components (links on unbroken joints, kind `component`) are \
+             catalogued with their links' mass less the patch particles woken from them",
+            s.name, s.mass_kg
+        ));
+    }
     if D < 3 {
         notes.push(format!(
             "{D}D run: masses × extrusion^{} with extrusion {extrusion:.4e} m ({extrusion_source}); \
@@ -360,7 +462,7 @@ fn build<const D: usize>(
             step: frame.step,
             extrusion_m: (D < 3).then_some(extrusion),
             extrusion_source,
-            target: name(target),
+            target: sat.as_ref().map_or(target_name.clone(), |s| s.name.clone()),
             projectile: projectile.map(name),
             target_velocity_m_s: v_t.iter().copied().collect(),
             sbm: SbmSummary::new(collision),

@@ -18,6 +18,12 @@ pub fn frame<const D: usize>(
     let want = |name: &str| fields.is_none_or(|f| f.iter().any(|x| x == name));
     let mut out = particle_fields(p, &order, &want);
     out.extend(stress_fields(p, &order, &want));
+    // Boundary particles (fixed: they move with a rigid body and stand for its matter) are
+    // flagged, so that the debris report leaves their mass to the body.
+    if p.fixed.iter().any(|&f| f) {
+        let fixed = order.iter().map(|&i| u32::from(p.fixed[i])).collect();
+        out.push(("fixed".into(), FieldData::U32(fixed)));
+    }
     if let Some(label) = fragment_labels(p, &order, rho0) {
         out.push(("fragment".into(), FieldData::U32(label)));
     }

@@ -4,6 +4,7 @@ mod debris;
 mod decks;
 mod handover;
 mod hdf5_readback;
+mod microsat;
 mod neighbors;
 mod restart;
 mod rigid;
