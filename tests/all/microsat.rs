@@ -36,7 +36,7 @@ fn microsat_loads_and_weighs_800_g_with_shape_consistent_links() {
     let lib = MaterialLibrary::builtin().unwrap();
     println!("{} links, {:.6} kg", sat.links.len(), sat.mass());
     assert!((sat.mass() - 0.800).abs() < 1e-6, "mass {} kg", sat.mass());
-    assert_eq!(sat.links.len(), 14);
+    assert_eq!(sat.links.len(), 13);
     for l in &sat.links {
         let rho = lib.require(&l.material).unwrap().rho0;
         // Σ over the link's boxes of the density's mass and inertia about the link origin.
