@@ -390,14 +390,17 @@ fn build<const D: usize>(
     };
     let in_catalogue: f64 = fragments.iter().map(of_target).sum();
     let largest_piece = fragments.iter().map(of_target).fold(0.0, f64::max);
-    let coarsest = scene
-        .deck
-        .bodies
-        .iter()
-        .map(|b| b.spacing)
-        .chain(scene.satellite.as_ref().map(|s| s.wake.spacing))
+    // The coarsest lattice's h: the bodies', and the satellite's at the bodies' h/Δx.
+    let bodies = 0..scene.body_count();
+    let h_over_dx = bodies
+        .clone()
+        .map(|b| scene.body_h(b) / scene.body_spacing(b))
         .fold(0.0, f64::max);
-    let resolved_lc = 2.0 * scene.deck.sph.h_over_dx * coarsest;
+    let h_max = bodies
+        .map(|b| scene.body_h(b))
+        .chain(scene.satellite.as_ref().map(|s| s.wake.spacing * h_over_dx))
+        .fold(0.0, f64::max);
+    let resolved_lc = 2.0 * h_max;
     let claimed: Vec<&FragmentRecord> = fragments
         .iter()
         .filter(|f| !f.below_resolution && f.lc_m >= resolved_lc)
