@@ -20,7 +20,7 @@ pub struct Args {
     /// No progress bar or progress lines on stderr (the final line is still printed).
     #[arg(long, short)]
     quiet: bool,
-    /// Do not build the debris report (report.json, debris.csv, plots/) at the end.
+    /// Do not build the debris report (report.json, debris.csv, plots/) nor report.html at the end.
     #[arg(long)]
     no_report: bool,
     /// Stop after this many steps in all (a checkpoint is written there).
@@ -31,10 +31,11 @@ pub struct Args {
     restart: Option<PathBuf>,
 }
 
-/// The debris report of the finished run in `dir`.
+/// The debris report of the finished run in `dir`, then its `report.html` (written even when
+/// the debris report fails, so the page says what there is).
 fn report(dir: &std::path::Path) -> ExitCode {
     let opts = crate::analysis::report::ReportOptions::default();
-    match crate::analysis::report::write_report(dir, &opts) {
+    let code = match crate::analysis::report::write_report(dir, &opts) {
         Ok(r) => {
             super::report::print_totals(dir, &r, opts.plots);
             ExitCode::SUCCESS
@@ -43,6 +44,21 @@ fn report(dir: &std::path::Path) -> ExitCode {
             super::print_error(&e);
             ExitCode::FAILURE
         }
+    };
+    if super::report::write_html(dir) {
+        code
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+/// The directory of a run that stopped with `e`: `--out`, else the interrupted run's checkpoint's.
+fn stopped_dir(e: &crate::driver::RunError, out: Option<&std::path::Path>) -> Option<PathBuf> {
+    match e {
+        crate::driver::RunError::Interrupted { checkpoint, .. } => std::path::Path::new(checkpoint)
+            .parent()
+            .map(|d| d.to_path_buf()),
+        _ => out.map(|d| d.to_path_buf()),
     }
 }
 
@@ -74,39 +90,19 @@ pub fn main(a: Args) -> ExitCode {
         }
         Ok(Err(e)) => {
             super::print_error(&e);
+            // What a stopped run wrote still gets its page (it says why the run stopped).
+            let dir = stopped_dir(&e, opts.out_dir.as_deref())
+                .filter(|d| d.join("summary.json").exists());
+            if let (false, Some(dir)) = (a.no_report, dir) {
+                super::report::write_html(&dir);
+            }
             match e {
                 crate::driver::RunError::Interrupted { .. } => ExitCode::from(130),
                 _ => ExitCode::FAILURE,
             }
         }
         Ok(Ok(s)) => {
-            println!(
-                "{}: {} particles, {} steps to t = {:.4e} s in {:.2} s wall ({:.3e} particle-steps/s), energy error {:.2e}, momentum error {:.2e} kg m/s",
-                s.out_dir.as_deref().unwrap_or("-"),
-                s.particles,
-                s.steps,
-                s.end_time_s,
-                s.wall_s,
-                s.particle_steps_per_s,
-                s.energy_rel_error,
-                s.momentum_abs_error
-            );
-            if let Some(h) = &s.handover {
-                let st = &h.stats;
-                println!(
-                    "  handover: {} freezes, {} wakes, {} SPH steps ({:.3e} particle-steps), {} rigid-only steps over {:.3e} s; ledger drift mass {:.1e}, momentum {:.1e}, angular momentum {:.1e}, energy {:.1e} (the SPH errors above count SPH particles only)",
-                    st.freezes,
-                    st.wakes,
-                    st.sph_steps,
-                    st.sph_particle_steps as f64,
-                    st.rigid_only_steps,
-                    st.rigid_only_time,
-                    h.drift.mass,
-                    h.drift.momentum,
-                    h.drift.angular_momentum,
-                    h.drift.energy
-                );
-            }
+            println!("{}", super::report::closing_line(&s));
             match (a.no_report, s.out_dir.as_deref()) {
                 (false, Some(dir)) => report(std::path::Path::new(dir)),
                 _ => ExitCode::SUCCESS,

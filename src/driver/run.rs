@@ -121,7 +121,7 @@ impl<'s, const D: usize> Run<'s, D> {
         let mut run = Run {
             rho0: scene.materials.iter().map(|m| m.rho0).collect(),
             max_steps: opts.max_steps.or(scene.max_steps()).unwrap_or(u64::MAX),
-            progress: Progress::new(opts.progress, scene.end_time(), sim.particles.len()),
+            progress: Progress::new(opts.progress, scene.end_time()),
             ck,
             scene,
             opts: opts.clone(),
@@ -226,7 +226,7 @@ impl<'s, const D: usize> Run<'s, D> {
         match step_once(&mut self.sim, self.rigid.as_mut(), t_limit)? {
             Stepped::Rigid(v) => {
                 *self.ds.rigid_counts.entry(v.criterion).or_insert(0) += 1;
-                self.progress.update(self.sim.time, self.sim.step);
+                self.progress.update(self.sim.time, self.sim.step, self.ds.particle_steps);
             }
             Stepped::Woke => {}
             Stepped::Sph(v) => {
@@ -235,7 +235,7 @@ impl<'s, const D: usize> Run<'s, D> {
                 if v.criterion != Criterion::Output {
                     self.ds.limiter = Some((v.dt, Limiter::Sph(v.criterion)));
                 }
-                self.progress.update(self.sim.time, self.sim.step);
+                self.progress.update(self.sim.time, self.sim.step, self.ds.particle_steps);
                 self.note_smallest(&v, t);
             }
         }

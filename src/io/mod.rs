@@ -11,6 +11,7 @@ use std::path::PathBuf;
 
 pub mod atomic;
 pub mod checkpoint;
+pub mod html;
 pub mod outputs;
 pub mod plot;
 pub mod progress;

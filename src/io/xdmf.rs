@@ -8,17 +8,19 @@
 //!       <Time Value="6e-6"/>
 //!       <Topology TopologyType="Polyvertex" NumberOfElements="N" NodesPerElement="1">
 //!         <DataItem …>snapshots.xdmf.h5:/polyvertex_N</DataItem>     (0 … N−1)
-//!       <Geometry GeometryType="XY">                                   (XYZ in 3D, X_Y_Z in 1D)
+//!       <Geometry GeometryType="XY">                                   (XYZ in 3D and 1D)
 //!         <DataItem … Dimensions="N 2">snapshots.h5:/output/000003/position</DataItem>
 //!       <Attribute Name="density" AttributeType="Scalar" Center="Node"> <DataItem …/>
 //!       …   one Attribute per dataset: Scalar [N], Vector [N, k], Tensor [N, 3, 3], Matrix else
 //! ```
 //!
 //! Every number lives in the HDF5 files; the XML only points into them. The vertex lists of the
-//! Polyvertex topology (meshio needs one; ParaView accepts it) and, in 1D, the zero y and z
-//! coordinates ParaView needs for a 3-component geometry are not part of the snapshot layout:
-//! they go to the small side file `snapshots.xdmf.h5`, one dataset per particle count. The
-//! writer keeps only names and shapes in memory and rewrites both files atomically.
+//! Polyvertex topology (meshio needs one; ParaView accepts it) are not part of the snapshot
+//! layout: they go to the small side file `snapshots.xdmf.h5`, one dataset per particle count.
+//! In 1D the side file also holds each output's points as (x, 0, 0), `xyz_<group>` [N, 3]: both
+//! readers need a 2- or 3-component geometry, and meshio knows no `X_Y_Z` geometry that could
+//! join the snapshot's x to zeros (1D runs are small, so the copy is too). The writer keeps only
+//! names and shapes in memory (and, in 1D, those points) and rewrites both files atomically.
 //!
 //! A run with rigid bodies (a `[satellite]`) has a second temporal collection, `rigid_bodies`:
 //! per output, the bodies as points at `rigid/center_of_mass`, every numeric `rigid/…` row
@@ -89,6 +91,8 @@ pub struct FrameEntry {
     fields: Vec<FieldEntry>,
     /// Rigid bodies of the frame (`rigid/…` datasets): count and numeric fields.
     bodies: Option<(usize, Vec<FieldEntry>)>,
+    /// In 1D, the points as (x, 0, 0), row-major [N, 3], for the side file.
+    xyz: Option<Vec<f64>>,
 }
 
 /// Keeps `snapshots.xdmf` (and its side file) in step with a [`super::snapshot::SnapshotWriter`].
@@ -178,12 +182,19 @@ impl XdmfWriter {
             }
             _ => None,
         };
+        let xyz = match frame.field("position") {
+            Some(FieldData::F64 { data, .. }) if self.dimension == 1 => {
+                Some(data.iter().flat_map(|&x| [x, 0.0, 0.0]).collect())
+            }
+            _ => None,
+        };
         Ok(FrameEntry {
             group: group_name(self.frames.len()),
             time: frame.time,
             particles,
             fields,
             bodies,
+            xyz,
         })
     }
 
@@ -196,11 +207,15 @@ impl XdmfWriter {
                 counts.push(n);
             }
         }
-        if counts != self.counts {
-            write_side(&self.side_path, &counts, self.dimension)?;
+        let new_points = entry.xyz.is_some();
+        self.frames.push(entry);
+        if counts != self.counts || new_points {
+            if let Err(e) = write_side(&self.side_path, &counts, &self.frames) {
+                self.frames.pop();
+                return Err(e);
+            }
             self.counts = counts;
         }
-        self.frames.push(entry);
         let xml = self.render();
         if let Err(e) = atomic::write_atomic(&self.path, xml.as_bytes()) {
             self.frames.pop();
@@ -289,12 +304,10 @@ impl XdmfWriter {
         s.push_str("        </Topology>\n");
         let d = self.dimension;
         if d == 1 {
-            // ParaView wants three coordinates: x from the snapshot, y = z = 0 from the side file.
-            s.push_str("        <Geometry GeometryType=\"X_Y_Z\">\n");
-            data_item(s, NumberType::F64, &[n, 1], &at("position"));
-            for _ in 0..2 {
-                data_item(s, NumberType::F64, &[n, 1], &format!("{SIDE}:/zeros_{n}"));
-            }
+            // (x, 0, 0) from the side file: see the module comment.
+            s.push_str("        <Geometry GeometryType=\"XYZ\">\n");
+            let target = format!("{SIDE}:/xyz_{}", f.group);
+            data_item(s, NumberType::F64, &[n, 3], &target);
         } else {
             let kind = if d == 2 { "XY" } else { "XYZ" };
             let _ = writeln!(s, "        <Geometry GeometryType=\"{kind}\">");
@@ -347,18 +360,20 @@ fn xml_escape(s: &str) -> String {
 }
 
 /// Writes the side file: `polyvertex_N` = 0 … N−1 ([N, 1] u64) for every particle count seen,
-/// and in 1D `zeros_N` ([N, 1] f64).
-fn write_side(path: &Path, counts: &[usize], dimension: usize) -> Result<(), IoError> {
+/// and in 1D `xyz_<group>` ([N, 3] f64) for every frame.
+fn write_side(path: &Path, counts: &[usize], frames: &[FrameEntry]) -> Result<(), IoError> {
     let mut b = FileBuilder::new();
     for &n in counts {
         let ids: Vec<u64> = (0..n as u64).collect();
         b.create_dataset(&format!("polyvertex_{n}"))
             .with_u64_data(&ids)
             .with_shape(&[n as u64, 1]);
-        if dimension == 1 {
-            b.create_dataset(&format!("zeros_{n}"))
-                .with_f64_data(&vec![0.0; n])
-                .with_shape(&[n as u64, 1]);
+    }
+    for f in frames {
+        if let Some(xyz) = &f.xyz {
+            b.create_dataset(&format!("xyz_{}", f.group))
+                .with_f64_data(xyz)
+                .with_shape(&[f.particles as u64, 3]);
         }
     }
     let bytes = b.finish().map_err(|e| IoError::Hdf5 {

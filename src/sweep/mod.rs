@@ -5,7 +5,7 @@
 //! matrix.toml ──> matrix::Matrix::load ──> cases (deck::set_key on the base deck, each checked)
 //!                 └─> runner::run_sweep (one case per worker, each single-threaded; resumable)
 //!                       └─> DIR/cases/<hash>/ (the run's outputs, report.json, row.json)
-//!                 └─> results: DIR/sweep.csv, DIR/sweep.json; plots: DIR/plots/*.png
+//!                 └─> results: DIR/sweep.csv, DIR/sweep.json; plots: DIR/plots/*.png; DIR/sweep.html
 //! ```
 //!
 //! - [`matrix`]: the matrix deck (a base deck or component axis, `[[axes]]` combined as a full
@@ -19,10 +19,13 @@
 //! - [`results`]: the row of a case and the `sweep.csv` / `sweep.json` tables.
 //! - [`plots`]: perforation maps (ballistic-limit curves) over speed × thickness and the
 //!   fragment count and debris speed against impact speed, per component.
+//! - [`html`]: `sweep.html`, the study's page (case table, plots, links to each case's
+//!   `report.html`, failed cases).
 //! - `mpi` (cargo feature `mpi`, off by default): under `mpirun -n N`, rank 0 hands out cases
 //!   to the other ranks and gathers their rows.
 
 mod case;
+pub mod html;
 pub mod matrix;
 pub mod metrics;
 #[cfg(feature = "mpi")]

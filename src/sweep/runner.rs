@@ -174,6 +174,10 @@ pub fn run_case(matrix: &Matrix, case: &Case, out: &Path) -> CaseRow {
         }
     }
     row.wall_s = start.elapsed().as_secs_f64();
+    // The case's page, from whatever it wrote (a failed run's summary says why it stopped).
+    if dir.join("summary.json").exists() {
+        let _ = crate::io::html::write_run_report(&dir);
+    }
     if let Err(e) = write_row(&dir.join("row.json"), &row) {
         let note = format!("cannot record the row: {}", chain(&e));
         row.error = Some(match row.error.take() {
@@ -293,6 +297,7 @@ pub(crate) fn write_all(
     if draw {
         plots::write_plots(&out.join("plots"), &t)?;
     }
+    super::html::write_sweep_html(out, &t)?;
     Ok(t)
 }
 

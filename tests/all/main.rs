@@ -1,4 +1,5 @@
 mod architecture;
+mod browser;
 mod conservation;
 mod debris;
 mod decks;
@@ -6,6 +7,7 @@ mod handover;
 mod hdf5_readback;
 mod microsat;
 mod neighbors;
+mod paraview;
 mod restart;
 mod rigid;
 mod runs;

@@ -273,3 +273,52 @@ fn meshio_reads_the_series() {
         );
     }
 }
+
+/// A 1D run (the Sod tube): meshio reads its (x, 0, 0) points and its fields; before, it
+/// refused the index (`Unknown geometry_type 'X_Y_Z'`).
+#[test]
+fn meshio_reads_a_1d_run() {
+    if !meshio_available() {
+        assert_ne!(
+            std::env::var("CI").as_deref(),
+            Ok("true"),
+            "meshio and h5py are required in CI"
+        );
+        println!("meshio or h5py not installed: skipping the meshio read-back of a 1D run");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("breakup-xdmf-1d-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let path = Path::new("validation/sod/deck.toml");
+    let (_, deck) = breakup::deck::load(path).unwrap();
+    let scene = breakup::deck::build_scene(path, deck).unwrap();
+    let opts = RunOptions {
+        out_dir: Some(dir.clone()),
+        write_outputs: true,
+        ..Default::default()
+    };
+    run_scene::<1>(&scene, &opts).unwrap();
+    let dir = Scratch(dir);
+    let out = Command::new("python3")
+        .arg("-c")
+        .arg(MESHIO)
+        .arg(dir.0.join("snapshots.xdmf"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "meshio failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let h5 = read_snapshots(&dir.0.join("snapshots.h5")).unwrap();
+    let last = h5.frames.last().unwrap();
+    let n = last.field("id").unwrap().len();
+    assert_eq!(json["steps"], h5.frames.len());
+    assert_eq!(json["points"], serde_json::json!([n, 3]));
+    let Some(FieldData::F64 { data, .. }) = last.field("density") else {
+        panic!("no density")
+    };
+    let bits: Vec<u64> = data.iter().map(|x| x.to_bits()).collect();
+    assert_eq!(json["density_bits"], serde_json::json!(bits));
+}
