@@ -226,7 +226,8 @@ impl<'s, const D: usize> Run<'s, D> {
         match step_once(&mut self.sim, self.rigid.as_mut(), t_limit)? {
             Stepped::Rigid(v) => {
                 *self.ds.rigid_counts.entry(v.criterion).or_insert(0) += 1;
-                self.progress.update(self.sim.time, self.sim.step, self.ds.particle_steps);
+                self.progress
+                    .update(self.sim.time, self.sim.step, self.ds.particle_steps);
             }
             Stepped::Woke => {}
             Stepped::Sph(v) => {
@@ -235,7 +236,8 @@ impl<'s, const D: usize> Run<'s, D> {
                 if v.criterion != Criterion::Output {
                     self.ds.limiter = Some((v.dt, Limiter::Sph(v.criterion)));
                 }
-                self.progress.update(self.sim.time, self.sim.step, self.ds.particle_steps);
+                self.progress
+                    .update(self.sim.time, self.sim.step, self.ds.particle_steps);
                 self.note_smallest(&v, t);
             }
         }
