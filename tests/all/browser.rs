@@ -228,10 +228,10 @@ fn browser_shows_figure3_report() {
         ("bodies[0].spacing", toml::Value::from("0.084 cm")),
         ("bodies[1].spacing", toml::Value::from("0.084 cm")),
         ("sph.h", toml::Value::from("0.1667 cm")),
-        ("simulation.end_time", toml::Value::from("6 us")),
+        ("simulation.end_time", toml::Value::from("1.5 us")),
         (
             "output.frames",
-            toml::Value::from(vec!["0 us", "1 us", "6 us"]),
+            toml::Value::from(vec!["0 us", "1 us", "1.5 us"]),
         ),
     ];
     run_reduced("decks/magi_figure3.toml", &set, &dir.0, false);

@@ -73,9 +73,7 @@ fn paraview_opens_1d_2d_and_3d_runs() {
     let d3 = dir.0.join("taylor_bar");
     let set3 = [
         ("bodies[0].spacing", toml::Value::from(1.6e-3)),
-        ("bodies[1].spacing", toml::Value::from(1.6e-3)),
         ("simulation.end_time", toml::Value::from("4 us")),
-        ("output.interval", toml::Value::from("2 us")),
     ];
     let d1 = dir.0.join("sod");
     for (deck, set, d) in [
