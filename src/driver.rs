@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 mod coupled;
 mod frame;
 mod run;
+mod start;
 mod summary;
 pub use crate::deck::scene::CHECKPOINT_WALL_S;
 pub use coupled::{HandoverSummary, RigidSummary};

@@ -38,10 +38,13 @@
 //!   artificial stress and frictionless contact between bodies
 //!   ([`sph::solid`]), tensile damage growth over the particles' flaws ([`sph::fracture`]), the
 //!   time-step vote, the KDK integrator. Const generic dimension D ∈ {1,2,3}.
-//! - [`sim`]: `Simulation<D>`, the step as named stages; only what the scene needs runs (no
+//! - [`sim`]: `Simulation<D>`, the SPH step as named stages; only what the scene needs runs (no
 //!   strength pass without a solid, no summation pass with continuity density, no viscosity
 //!   terms with α = β = 0, no h update with constant h); its scalar state for checkpoints; the
-//!   typed limiter of a step ([`sim::Limiter`]: an SPH criterion or a rigid-only one).
+//!   packages of a step ([`sim::Package`]: prepare, vote, hooks before and after a step; the SPH
+//!   matter's [`sim::Hydro`]) and the one stepper ([`sim::stepper`]) that asks every package
+//!   for its vote and takes the smallest; the typed vote and limiter of a step ([`sim::Vote`],
+//!   [`sim::Limiter`]: an SPH criterion or a rigid-only one).
 //! - [`driver`]: [`driver::Run`], the one step loop (start or restore, advance to a time with
 //!   an observer, write an output, checkpoint, finish with the summary), used by `breakup run`,
 //!   `breakup sweep`, the validation comparators and the tests; checkpoints every output / wall
@@ -53,11 +56,13 @@
 //!   whole; another patch for an arrival far from a component's patches, none for a filled
 //!   one), boundary particles that move with their body and return the SPH forces as its
 //!   force and torque ([`coupling::boundary`], SPHinXsys' two one-way operations), and the
-//!   coupled step of a deck's `[satellite]` ([`coupling::SatelliteCoupling`]: `rigid/…` rows in
-//!   every snapshot, a `rigid_bodies` grid in the XDMF, box outlines in 3D frames). A patch's
-//!   body keeps its full mass and inertia (the double count is reported); scenes without a
+//!   rigid-side package of a step ([`coupling::RigidSide`]: it owns the rapier world with its
+//!   rings and a `[satellite]`'s dormant components, [`coupling::Bodies`], and the frozen
+//!   store; `rigid/…` rows in every snapshot, a `rigid_bodies` grid in the XDMF, box outlines
+//!   in 3D frames). A patch's body keeps its full mass and inertia (the double count is
+//!   reported); scenes without a
 //!   satellite or a frozen fragment build no rigid world. The handover
-//!   ([`coupling::handover`]): groups of particles isolated from other matter (within the
+//!   ([`coupling::rigid_side`], settings and records in [`coupling::handover`]): groups of particles isolated from other matter (within the
 //!   look-ahead) and moving rigidly for a dwell time, or bound (not spreading), or in exact
 //!   equilibrium (a target at rest: no dwell), freeze into rapier bodies
 //!   ([`coupling::freeze`]: rigid least-squares fit, explicit mass properties, rounded

@@ -5,7 +5,7 @@
 //! them ([`super::handover`]).
 //!
 //! Totals, with the double count of woken satellite patches removed (a patch's body keeps its
-//! full mass while its particles are SPH, [`super::SatelliteCoupling`]):
+//! full mass while its particles are SPH, [`super::components`]):
 //!
 //! ```text
 //! M = Σ_sph m + Σ_bodies M_b − M_woken

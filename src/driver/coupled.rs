@@ -1,5 +1,5 @@
 //! The driver's side of a scene with rigid matter (a `[satellite]`, a `[handover]` or both):
-//! the coupled step, the snapshot frame of every particle (frozen ones at their bodies' poses)
+//! the snapshot frame of every particle (frozen ones at their bodies' poses)
 //! with the `rigid/…` datasets, `ledger.csv`, and the rigid and handover parts of
 //! `summary.json`. Without either section every function here reduces to the plain SPH path
 //! (no rigid world is built).
@@ -7,33 +7,20 @@
 use super::frame;
 use crate::coupling::handover::{HandoverEvent, HandoverStats};
 use crate::coupling::ledger::{ledger_csv, LedgerDrift};
-use crate::coupling::satellite_coupling::BodyRows;
-use crate::coupling::{Handover, SatelliteCoupling, Stepped, WakeEvent};
+use crate::coupling::{Bodies, BodyRows, RigidSide, WakeEvent};
 use crate::io::atomic::write_atomic;
 use crate::io::snapshot::{FieldData, Frame};
 use crate::io::IoError;
-use crate::sim::{SimError, Simulation};
+use crate::sim::Simulation;
 use serde::Serialize;
 use std::path::Path;
-
-/// One step: through the handover when the scene has rigid matter, else the SPH step alone.
-pub(super) fn step_once<const D: usize>(
-    sim: &mut Simulation<D>,
-    hybrid: Option<&mut Handover<D>>,
-    t_limit: f64,
-) -> Result<Stepped, SimError> {
-    match hybrid {
-        Some(h) => h.step(sim, t_limit),
-        None => sim.step(t_limit).map(Stepped::Sph),
-    }
-}
 
 /// The snapshot frame of a run: every particle in id order (frozen ones at their bodies'
 /// poses, with a `frozen_body` dataset: the body index plus one, 0 for SPH particles) and the
 /// bodies' `rigid/…` datasets.
 pub(super) fn run_frame<const D: usize>(
     sim: &Simulation<D>,
-    hybrid: Option<&Handover<D>>,
+    hybrid: Option<&RigidSide<D>>,
     fields: Option<&[String]>,
     rho0: &[f64],
 ) -> Frame {
@@ -53,7 +40,7 @@ pub(super) fn run_frame<const D: usize>(
         ));
         f
     };
-    if let Some(c) = &h.coupling {
+    if let Some(c) = &h.bodies {
         f.fields.extend(rigid_fields(c.body_rows()));
     }
     f
@@ -77,7 +64,7 @@ fn rigid_fields(rows: BodyRows) -> Vec<(String, FieldData)> {
 
 /// Appends the present state to the ledger and writes `ledger.csv` (atomically) into `dir`.
 pub(super) fn write_ledger<const D: usize>(
-    h: &mut Handover<D>,
+    h: &mut RigidSide<D>,
     sim: &Simulation<D>,
     dir: Option<&Path>,
 ) -> Result<(), IoError> {
@@ -90,7 +77,7 @@ pub(super) fn write_ledger<const D: usize>(
 
 /// Writes `ledger.csv` (atomically) into `dir` from the rows so far.
 pub(super) fn write_ledger_file<const D: usize>(
-    h: &Handover<D>,
+    h: &RigidSide<D>,
     dir: &Path,
 ) -> Result<(), IoError> {
     write_atomic(
@@ -123,17 +110,18 @@ pub struct RigidSummary {
 }
 
 /// The rigid summary of a coupling.
-pub(super) fn rigid_summary(c: &SatelliteCoupling) -> RigidSummary {
+pub(super) fn rigid_summary(c: &Bodies) -> RigidSummary {
     let t = c.world.totals(&nalgebra::Point3::origin());
+    let k = &c.components;
     RigidSummary {
         bodies: c.world.body_count(),
-        wakes: c.events.clone(),
-        woken_particles: c.woken_particles(),
-        whole_satellite_particles: c.whole_satellite_particles(),
+        wakes: k.events.clone(),
+        woken_particles: k.woken_particles(),
+        whole_satellite_particles: k.whole_satellite_particles(),
         boundary_particles: c.boundary.len(),
         impulse: c.impulse.into(),
         rigid_momentum: t.linear_momentum.into(),
-        double_counted_mass: c.woken_mass,
+        double_counted_mass: k.woken_mass,
         joint_breaks: c.joint_breaks.iter().map(|j| j.name.clone()).collect(),
     }
 }
@@ -157,7 +145,7 @@ pub struct HandoverSummary {
 pub const EVENTS_IN_SUMMARY: usize = 200;
 
 /// The handover summary.
-pub(super) fn handover_summary<const D: usize>(h: &Handover<D>) -> HandoverSummary {
+pub(super) fn handover_summary<const D: usize>(h: &RigidSide<D>) -> HandoverSummary {
     HandoverSummary {
         stats: h.state.stats.clone(),
         drift: h.drift(),

@@ -4,23 +4,25 @@
 //! with the `summary.json` figures. `breakup run` ([`super::run_scene`]), `breakup sweep`
 //! (through [`super::run_deck`]), the validation cases and the tests all step through it.
 
-use super::coupled::{run_frame, step_once, write_ledger, write_ledger_file};
-use super::{restart_error, series_row, series_row_with, to_vec, DtLimiter, RunError, RunOptions};
-use crate::coupling::{Handover, Stepped};
+use super::coupled::{run_frame, write_ledger, write_ledger_file};
+use super::start::{fresh, kept_snapshots_match, restore};
+use super::{series_row_with, DtLimiter, RunError, RunOptions};
+use crate::coupling::RigidSide;
 use crate::deck::Scene;
-use crate::io::checkpoint::{deck_hash, read_checkpoint, write_checkpoint};
-use crate::io::checkpoint_check::{check_driver, check_materials, DriverFacts};
+use crate::io::checkpoint::{deck_hash, write_checkpoint};
 use crate::io::outputs::RunOutputs;
 use crate::io::progress::Progress;
 use crate::io::series::SeriesRow;
-use crate::io::snapshot::{read_snapshots_verified, Frame};
+use crate::io::snapshot::read_snapshots_verified;
 use crate::io::IoError;
-use crate::sim::{Energy, Limiter, RigidCriterion, Simulation};
+use crate::sim::{
+    stepper, Energy, Hydro, Limiter, Package, RigidCriterion, Simulation, Taken, Vote,
+};
 use crate::sph::timestep::{Criterion, DtVote};
 use crate::sph::Particles;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 
@@ -88,7 +90,7 @@ pub struct Run<'s, const D: usize> {
     /// The SPH matter (active particles) and the time.
     pub sim: Simulation<D>,
     /// The rigid side (satellite, frozen debris, ledger), when the scene has one.
-    rigid: Option<Handover<D>>,
+    rigid: Option<RigidSide<D>>,
     ds: DriverState,
     writer: Option<RunOutputs>,
     out_dir: PathBuf,
@@ -231,7 +233,7 @@ impl<'s, const D: usize> Run<'s, D> {
         Ok(Reached::Time)
     }
 
-    /// Whether the debris field is final now (`coupling::Handover::final_field`).
+    /// Whether the debris field is final now (`coupling::RigidSide::final_field`).
     fn field_is_final(&mut self) -> bool {
         let sim = &self.sim;
         self.rigid
@@ -249,21 +251,23 @@ impl<'s, const D: usize> Run<'s, D> {
         stop.is_some_and(|s| s.load(Ordering::Relaxed))
     }
 
-    /// One step that does not pass `t_limit`, counted by its limiter; true when it was a
-    /// rigid-only step.
+    /// One step of the scene's packages that does not pass `t_limit` ([`stepper::step`]),
+    /// counted by its limiter; true when it was a rigid-only step.
     fn step(&mut self, t_limit: f64) -> Result<bool, RunError> {
         let t = self.sim.time;
         let particles = self.sim.particles.len() as u64;
-        let stepped = step_once(&mut self.sim, self.rigid.as_mut(), t_limit)?;
-        let rigid = matches!(stepped, Stepped::Rigid(_));
-        match stepped {
-            Stepped::Rigid(v) => {
-                *self.ds.rigid_counts.entry(v.criterion).or_insert(0) += 1;
+        let mut hydro = Hydro;
+        let mut packages: Vec<&mut dyn Package<D>> = vec![&mut hydro];
+        packages.extend(self.rigid.iter_mut().map(|r| r as &mut dyn Package<D>));
+        let taken = stepper::step(&mut self.sim, &mut packages, t_limit)?;
+        match taken {
+            Taken::Woke => {}
+            Taken::Step(Vote::Rigid { criterion, .. }) => {
+                *self.ds.rigid_counts.entry(criterion).or_insert(0) += 1;
                 self.progress
                     .update(self.sim.time, self.sim.step, self.ds.particle_steps);
             }
-            Stepped::Woke => {}
-            Stepped::Sph(v) => {
+            Taken::Step(Vote::Sph(v)) => {
                 self.ds.particle_steps += particles;
                 // A step shortened to land on an output says little: keep the last other.
                 if v.criterion != Criterion::Output {
@@ -274,7 +278,7 @@ impl<'s, const D: usize> Run<'s, D> {
                 self.note_smallest(&v, t);
             }
         }
-        Ok(rigid)
+        Ok(taken.is_rigid())
     }
 
     /// Keeps the smallest particle-limited step of the run (`summary.json`'s `dt_min`).
@@ -375,7 +379,7 @@ impl<'s, const D: usize> Run<'s, D> {
     }
 
     /// The rigid side, when the scene has one.
-    pub fn rigid(&self) -> Option<&Handover<D>> {
+    pub fn rigid(&self) -> Option<&RigidSide<D>> {
         self.rigid.as_ref()
     }
 
@@ -474,133 +478,4 @@ impl<'s, const D: usize> Run<'s, D> {
             None => Ok((summary, self.sim)),
         }
     }
-}
-
-/// Checks the snapshots a restart keeps (`file`, read with its checksums) against the
-/// checkpoint's `series` rows: at least as many frames, the i-th at the i-th row's time.
-fn kept_snapshots_match(
-    path: &Path,
-    file: &Path,
-    frames: &[Frame],
-    series: &[SeriesRow],
-) -> Result<(), RunError> {
-    if frames.len() < series.len() {
-        return Err(restart_error(
-            path,
-            format!(
-                "{} holds {} snapshots, fewer than the checkpoint's {}",
-                file.display(),
-                frames.len(),
-                series.len()
-            ),
-        ));
-    }
-    for (i, (f, row)) in frames.iter().zip(series).enumerate() {
-        if f.time.to_bits() != row.time_s.to_bits() {
-            return Err(restart_error(
-                path,
-                format!(
-                    "{} output {i} is at t = {} s, but the checkpoint's series row {i} at {} s",
-                    file.display(),
-                    f.time,
-                    row.time_s
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// A run at t = 0: the scene's particles, with a rigid side when it has a satellite or a
-/// `[handover]` (or `ledger`: then only its conservation ledger).
-type Started<const D: usize> = (Simulation<D>, DriverState, Option<Handover<D>>);
-
-fn fresh<const D: usize>(scene: &Scene, ledger: bool) -> Result<Started<D>, RunError> {
-    let sim = Simulation::new(
-        scene.particles::<D>()?,
-        scene.materials.clone(),
-        scene.sph_options(),
-    )?;
-    let ds = DriverState {
-        outputs_done: 0,
-        series: vec![series_row(&sim, None)],
-        e0: sim.energy(),
-        p0: to_vec(sim.particles.momentum()),
-        dt_min: None,
-        limiter: None,
-        rigid_counts: BTreeMap::new(),
-        wall_before: 0.0,
-        particle_steps: 0,
-        final_time: None,
-    };
-    let coupling = match &scene.satellite {
-        Some(s) => Some(s.coupling(&scene.materials, scene.body_count() as u32)?),
-        None => None,
-    };
-    let rigid = match (coupling, scene.handover) {
-        (None, None) if !ledger => None,
-        (c, o) => Some(Handover::new(o, c, &sim)),
-    };
-    Ok((sim, ds, rigid))
-}
-
-fn restore<const D: usize>(
-    scene: &Scene,
-    path: &Path,
-    hash: u64,
-    ledger: bool,
-) -> Result<Started<D>, RunError> {
-    let ck = read_checkpoint::<D>(path)?;
-    if ck.deck_hash != hash {
-        return Err(restart_error(
-            path,
-            format!(
-                "it was written for another deck than {}",
-                scene.file.display()
-            ),
-        ));
-    }
-    let ds: DriverState = serde_json::from_str(&ck.driver_json)
-        .map_err(|e| restart_error(path, format!("its driver state is unreadable: {e}")))?;
-    let series_times: Vec<f64> = ds.series.iter().map(|r| r.time_s).collect();
-    check_driver(
-        path,
-        &DriverFacts {
-            outputs_done: ds.outputs_done,
-            series_times: &series_times,
-            output_times: &scene.output_times,
-            time: ck.state.time,
-        },
-    )?;
-    let vote_material = ck.state.next_vote.material;
-    check_materials(
-        path,
-        &ck.particles.material,
-        vote_material,
-        scene.materials.len(),
-    )?;
-    let sim = Simulation::restore(
-        ck.particles,
-        scene.materials.clone(),
-        scene.sph_options(),
-        ck.state,
-    )?;
-    let coupling = match &scene.satellite {
-        Some(s) => Some(s.coupling(&scene.materials, scene.body_count() as u32)?),
-        None => None,
-    };
-    let rigid = match (coupling, scene.handover, ck.rigid.as_deref()) {
-        (None, None, None) if !ledger => None,
-        (None, None, None) => Some(Handover::new(None, None, &sim)),
-        (c, o, Some(bytes)) => Some(
-            Handover::load(o, c, &sim, bytes).map_err(|e| restart_error(path, e.to_string()))?,
-        ),
-        (_, _, None) => {
-            return Err(restart_error(
-                path,
-                "it holds no rigid world, but the deck has rigid matter",
-            ))
-        }
-    };
-    Ok((sim, ds, rigid))
 }

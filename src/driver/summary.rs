@@ -3,7 +3,7 @@
 
 use super::coupled::{handover_summary, rigid_summary};
 use super::{to_vec, HandoverSummary, RigidSummary};
-use crate::coupling::Handover;
+use crate::coupling::RigidSide;
 use crate::deck::Scene;
 use crate::io::atomic::write_atomic;
 use crate::io::{plot, IoError};
@@ -106,7 +106,7 @@ pub struct DtLimiter {
 pub(super) struct Parts<'a, const D: usize> {
     pub scene: &'a Scene,
     pub sim: &'a Simulation<D>,
-    pub rigid: Option<&'a Handover<D>>,
+    pub rigid: Option<&'a RigidSide<D>>,
     /// Energy and momentum at t = 0.
     pub e0: Energy,
     pub p0: &'a [f64],
@@ -161,7 +161,7 @@ pub(super) fn build<const D: usize>(r: &Parts<'_, D>) -> RunSummary {
         artificial_stress: scene.artificial_stress().map(|a| (a.epsilon, a.n)),
         corrected_gradient: scene.corrected_gradient(),
         out_dir: r.out_dir.clone(),
-        rigid: r.rigid.and_then(|h| h.coupling.as_ref()).map(rigid_summary),
+        rigid: r.rigid.and_then(|h| h.bodies.as_ref()).map(rigid_summary),
         handover: r.rigid.filter(|h| h.freezes()).map(handover_summary),
         sph_particle_steps: r.particle_steps,
         final_field_time_s: r.final_time,

@@ -1,5 +1,5 @@
 //! What limited a step, typed: the SPH criteria of [`crate::sph::timestep`] and the criteria of
-//! a rigid-only step (no active SPH particle, [`crate::coupling::handover`], **Event-driven
+//! a rigid-only step (no active SPH particle, [`crate::coupling::rigid_side`], **Event-driven
 //! time**). `summary.json`'s `dt_limiter_counts` counts both by [`Limiter::name`].
 
 use crate::sph::timestep::Criterion;

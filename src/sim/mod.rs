@@ -27,9 +27,12 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 pub mod limiter;
+pub mod package;
 mod particle_set;
 mod state;
+pub mod stepper;
 pub use limiter::{Limiter, RigidCriterion};
+pub use package::{Hydro, Package, Taken, Vote};
 pub use state::SimState;
 
 /// How density is obtained (`sph.density`).

@@ -46,7 +46,7 @@ impl<const D: usize> Simulation<D> {
 
     /// Takes the particles where `take` is true (one flag per slot) out of the solver, every
     /// field with them: a fragment that freezes into a rigid body
-    /// ([`crate::coupling::handover`]). The rest keep their derivatives (a freezing fragment
+    /// ([`crate::coupling::rigid_side`]). The rest keep their derivatives (a freezing fragment
     /// has no neighbour of other matter, so no remaining force changes); only the time-step
     /// vote is taken again without them.
     pub fn remove_particles(&mut self, take: &[bool]) -> Particles<D> {
@@ -102,7 +102,7 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Advances the clock by `dt` without an SPH step: the rigid world alone moved (no active
-    /// particle, [`crate::coupling::handover`]'s event-driven time). Not counted in `step`.
+    /// particle, [`crate::coupling::rigid_side`]'s event-driven time). Not counted in `step`.
     pub fn advance_idle(&mut self, dt: f64, t_limit: f64) {
         self.time = if self.time + dt >= t_limit {
             t_limit

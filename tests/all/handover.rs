@@ -4,9 +4,10 @@
 //! freezes, flies in rigid-only steps and wakes before the secondary impact.
 
 use breakup::coupling::ledger::LedgerRow;
-use breakup::coupling::{Handover, Stepped};
+use breakup::coupling::RigidSide;
 use breakup::deck;
-use breakup::sim::Simulation;
+use breakup::sim::stepper::step_with;
+use breakup::sim::{Simulation, Taken, Vote};
 use std::path::Path;
 
 fn scene(text: &str) -> deck::Scene {
@@ -126,7 +127,7 @@ fn scales(r: &LedgerRow) -> (f64, f64) {
 fn scripted_cycle<const D: usize>(text: &str, w: [f64; 3]) {
     let s = scene(text);
     let mut sim = spun::<D>(&s, w);
-    let mut h = Handover::new(s.handover, None, &sim);
+    let mut h = RigidSide::new(s.handover, None, &sim);
     let r0 = h.ledger_row(&sim);
     let (sp, sl) = scales(&r0);
     h.check_freeze(&mut sim).unwrap();
@@ -140,8 +141,8 @@ fn scripted_cycle<const D: usize>(text: &str, w: [f64; 3]) {
     assert!(r1.rigid_rotational_j > 0.0);
     // Flight: rigid-only steps (nothing ahead in 3D; in 2D they stop short of the plate).
     for _ in 0..5 {
-        match h.step(&mut sim, 5e-6).unwrap() {
-            Stepped::Rigid(_) => {}
+        match step_with(&mut sim, &mut h, 5e-6).unwrap() {
+            Taken::Step(Vote::Rigid { .. }) => {}
             other => panic!("expected a rigid-only step, got {other:?}"),
         }
     }
@@ -172,19 +173,19 @@ fn scripted_freeze_flight_wake_conserves_to_round_off_3d() {
 fn debris_flies_rigid_and_wakes_before_the_plate() {
     let s = scene(DECK_2D);
     let mut sim = spun::<2>(&s, [0.0, 0.0, 0.0]);
-    let mut h = Handover::new(s.handover, None, &sim);
+    let mut h = RigidSide::new(s.handover, None, &sim);
     let (mut rigid, mut woke, mut sph_after_wake) = (0, 0, 0);
     while sim.time < 21.0e-6 {
         let row = h.ledger_row(&sim);
-        match h.step(&mut sim, 21.0e-6).unwrap() {
-            Stepped::Rigid(_) => rigid += 1,
-            Stepped::Woke => {
+        match step_with(&mut sim, &mut h, 21.0e-6).unwrap() {
+            Taken::Step(Vote::Rigid { .. }) => rigid += 1,
+            Taken::Woke => {
                 woke += 1;
                 let after = h.ledger_row(&sim);
                 let (sp, sl) = scales(&row);
                 close(&row, &after, sp, sl, 1e-12, "wake on approach");
             }
-            Stepped::Sph(_) => {
+            Taken::Step(Vote::Sph(_)) => {
                 if woke > 0 {
                     sph_after_wake += 1;
                 }
@@ -216,13 +217,13 @@ fn a_large_frozen_target_wakes_a_patch_held_by_its_rest() {
     let s = scene(&text);
     let mut sim = spun::<2>(&s, [0.0, 0.0, 0.0]);
     let n0 = sim.particles.len();
-    let mut h = Handover::new(s.handover, None, &sim);
+    let mut h = RigidSide::new(s.handover, None, &sim);
     let mut patch_checked = false;
     let r_start = h.ledger_row(&sim);
     let (sp0, sl0) = scales(&r_start);
     while sim.time < 21.0e-6 {
         let row = h.ledger_row(&sim);
-        if let Stepped::Woke = h.step(&mut sim, 21.0e-6).unwrap() {
+        if let Taken::Woke = step_with(&mut sim, &mut h, 21.0e-6).unwrap() {
             let after = h.ledger_row(&sim);
             let (sp, sl) = scales(&row);
             close(&row, &after, sp, sl, 1e-12, "patch wake");
@@ -283,21 +284,21 @@ fn a_held_patch_freezes_onto_its_holders_and_wakes_again_conserving() {
     let s = scene(&text);
     let mut sim = spun::<2>(&s, [0.0, 0.0, 0.0]);
     let n0 = sim.particles.len();
-    let mut h = Handover::new(s.handover, None, &sim);
+    let mut h = RigidSide::new(s.handover, None, &sim);
     let start = h.ledger_row(&sim);
     let (sp0, sl0) = scales(&start);
     let (mut rigid_after, mut attached_at) = (0, None);
     while sim.time < 80.0e-6 {
         let row = h.ledger_row(&sim);
         let before = h.state.stats.attached_freezes;
-        let stepped = h.step(&mut sim, 80.0e-6).unwrap();
+        let stepped = step_with(&mut sim, &mut h, 80.0e-6).unwrap();
         if h.state.stats.attached_freezes > before {
             let after = h.ledger_row(&sim);
             let (sp, sl) = scales(&row);
             close(&row, &after, sp, sl, 1e-12, "attached freeze");
             attached_at.get_or_insert(sim.time);
         }
-        if attached_at.is_some() && matches!(stepped, Stepped::Rigid(_)) {
+        if attached_at.is_some() && stepped.is_rigid() {
             rigid_after += 1;
         }
     }
@@ -373,7 +374,7 @@ fn pair_freezes_together(bound: bool, t_end: f64) -> Option<f64> {
     )
     .unwrap();
     assert_eq!(sim.particles.len(), 2);
-    let mut h = Handover::new(s.handover, None, &sim);
+    let mut h = RigidSide::new(s.handover, None, &sim);
     let (v, r0, a, omega, u) = (6000.0, 1.0e-4, 5.0e-5, 1.0e7, 50.0);
     let dt = 1.0e-7;
     let mut t = 0.0;
@@ -436,9 +437,9 @@ fn resting_plate_freezes_at(nudge: f64) -> Option<f64> {
     )
     .unwrap();
     sim.particles.v[7][1] += nudge;
-    let mut h = Handover::new(s.handover, None, &sim);
+    let mut h = RigidSide::new(s.handover, None, &sim);
     while sim.time < 2e-6 {
-        h.step(&mut sim, 2e-6).unwrap();
+        step_with(&mut sim, &mut h, 2e-6).unwrap();
         if h.frozen_particles() > 0 {
             return Some(sim.time);
         }

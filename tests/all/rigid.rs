@@ -287,6 +287,7 @@ mod wake {
     use breakup::coupling::{yield_wake_speed, LinkWake};
     use breakup::deck;
     use breakup::material::MaterialLibrary;
+    use breakup::sim::stepper::step_with;
     use breakup::validate::cases::satellite_wall::{
         wall_impact, HOLE_TOLERANCE, MOMENTUM_TOLERANCE, WOKEN_TOLERANCE,
     };
@@ -337,15 +338,18 @@ mod wake {
         let sc = scene(&text);
         let mut sim = breakup::validate::simulation::<3>(&sc).unwrap();
         let sat = sc.satellite.as_ref().unwrap();
-        let mut c = sat.coupling(&sc.materials, 1).unwrap();
+        let bodies = sat.bodies(&sc.materials, 1).unwrap();
+        let mut r = breakup::coupling::RigidSide::new(None, Some(bodies), &sim);
         for _ in 0..20 {
-            c.step(&mut sim, 1e-3).unwrap();
+            step_with(&mut sim, &mut r, 1e-3).unwrap();
         }
+        let c = &r.bodies.as_ref().unwrap().components;
         assert!(c.events.is_empty(), "{:?}", c.events);
         assert!(c.links.iter().all(|l| l.state != LinkWake::Patch));
         // At 7 km/s it wakes a patch of the bus at once.
-        let (_, mut sim, mut c) = coupled(&super::wake_deck("7 km/s"), 1);
-        c.step(&mut sim, 1e-3).unwrap();
+        let (_, mut sim, mut r) = coupled(&super::wake_deck("7 km/s"), 1);
+        step_with(&mut sim, &mut r, 1e-3).unwrap();
+        let c = &r.bodies.as_ref().unwrap().components;
         assert_eq!(c.events.len(), 1);
         assert_eq!(c.events[0].link, "bus");
         assert!(!c.events[0].whole && c.events[0].boundary > 0);
@@ -386,10 +390,11 @@ velocity = {{ vector = ["-7 km/s", "0 m/s", "0 m/s"] }}
 "#
             ));
         }
-        let (_, mut sim, mut c) = coupled(&text, 3);
+        let (_, mut sim, mut r) = coupled(&text, 3);
         for _ in 0..25 {
-            c.step(&mut sim, 1e-3).unwrap();
+            step_with(&mut sim, &mut r, 1e-3).unwrap();
         }
+        let c = &r.bodies.as_ref().unwrap().components;
         let ys: Vec<f64> = c.events.iter().map(|e| e.point[1]).collect();
         println!(
             "{} wakes at y = {ys:?} m, {} near-patch arrivals, t = {:.2} us",
@@ -434,16 +439,16 @@ velocity = {{ vector = ["-7 km/s", "0 m/s", "0 m/s"] }}
         let mut text =
             super::wake_deck("7 km/s").replace("end_time = \"1 us\"", "end_time = \"45 us\"");
         text.push_str("[handover]\nrigid_floor = \"150 m/s\"\nrigid_tolerance = 0.05\n");
-        let (sc, mut sim, c) = coupled(&text, 1);
-        let mut h = breakup::coupling::Handover::new(sc.handover, Some(c), &sim);
+        let (sc, mut sim, r) = coupled(&text, 1);
+        let mut h = breakup::coupling::RigidSide::new(sc.handover, r.bodies, &sim);
         let start = h.ledger_row(&sim);
         let (mut rigid, mut attached_at, mut worst) = (0, None, 0.0f64);
         let scale: f64 = start.momentum.iter().map(|x| x * x).sum::<f64>().sqrt();
         while sim.time < end_time {
-            let stepped = h.step(&mut sim, end_time).unwrap();
+            let stepped = step_with(&mut sim, &mut h, end_time).unwrap();
             if h.state.stats.attached_freezes > 0 {
                 attached_at.get_or_insert(sim.time);
-                if matches!(stepped, breakup::coupling::Stepped::Rigid(_)) {
+                if stepped.is_rigid() {
                     rigid += 1;
                 }
             }
@@ -477,15 +482,15 @@ velocity = {{ vector = ["-7 km/s", "0 m/s", "0 m/s"] }}
         );
     }
 
-    /// The scene of a satellite deck, its simulation and its coupling (SPH bodies tagged from 0,
-    /// the satellite's components from `tag0`).
+    /// The scene of a satellite deck, its simulation and its rigid side without freezing (SPH
+    /// bodies tagged from 0, the satellite's components from `tag0`).
     fn coupled(
         text: &str,
         tag0: u32,
     ) -> (
         deck::Scene,
         breakup::sim::Simulation<3>,
-        breakup::coupling::SatelliteCoupling,
+        breakup::coupling::RigidSide<3>,
     ) {
         let sc = scene(text);
         let sim = breakup::validate::simulation::<3>(&sc).unwrap();
@@ -493,9 +498,10 @@ velocity = {{ vector = ["-7 km/s", "0 m/s", "0 m/s"] }}
             .satellite
             .as_ref()
             .unwrap()
-            .coupling(&sc.materials, tag0)
+            .bodies(&sc.materials, tag0)
             .unwrap();
-        (sc, sim, c)
+        let r = breakup::coupling::RigidSide::new(None, Some(c), &sim);
+        (sc, sim, r)
     }
 
     fn scene(text: &str) -> deck::Scene {

@@ -1,13 +1,13 @@
 //! The `[satellite]` of a deck: checked at scene build (the URDF is loaded once to find its
 //! links' materials, so every error names the deck and key), and turned into a
-//! [`SatelliteCoupling`] when a run starts.
+//! [`Bodies`](crate::coupling::Bodies) (its rigid world and dormant components) when a run starts.
 
 use super::super::satellite_schema::{SatelliteSection, WAKE_RADIUS_FACTOR};
 use super::super::schema::Body;
 use super::super::DeckError;
 use super::err;
 use crate::coupling::wake::LatticeShape;
-use crate::coupling::{yield_wake_speed, CouplingLink, LinkWake, SatelliteCoupling, WakeOptions};
+use crate::coupling::{yield_wake_speed, Bodies, Components, CouplingLink, LinkWake, WakeOptions};
 use crate::geometry;
 use crate::material::Material;
 use crate::rigid::satellite::load;
@@ -216,13 +216,9 @@ pub(super) fn check_satellite(
 }
 
 impl SatelliteScene {
-    /// Loads the satellite into a fresh rigid world and couples it; particles woken from link
-    /// k get `Particles::body = body_tag0 + k`.
-    pub fn coupling(
-        &self,
-        materials: &[Material],
-        body_tag0: u32,
-    ) -> Result<SatelliteCoupling, DeckError> {
+    /// Loads the satellite into a fresh rigid world, its links the dormant components of the
+    /// bodies; particles woken from link k get `Particles::body = body_tag0 + k`.
+    pub fn bodies(&self, materials: &[Material], body_tag0: u32) -> Result<Bodies, DeckError> {
         let mut world = RigidWorld::new(RigidOptions::default());
         let file = self.urdf.as_path();
         let sat = load(file, &self.options, &self.placement, 1, &mut world)
@@ -257,8 +253,9 @@ impl SatelliteScene {
                 patches: Vec::new(),
             });
         }
-        Ok(SatelliteCoupling::new(
-            world, sat, links, self.wake, body_tag0,
+        Ok(Bodies::new(
+            world,
+            Components::new(links, self.wake, body_tag0),
         ))
     }
 }

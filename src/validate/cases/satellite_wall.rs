@@ -14,9 +14,10 @@
 //!    matter): |G − L| / |L|, tolerance 5 %. Also reported: |ΔP_rigid| / |L|, the share that
 //!    has crossed the boundary layer into the rigid bus by the end time.
 
-use crate::coupling::SatelliteCoupling;
+use crate::coupling::RigidSide;
 use crate::deck::{self, Scene};
 use crate::sim::Simulation;
+use crate::sim::{stepper, Hydro};
 use crate::validate::{Level, Row, ValidateError};
 use nalgebra::{Point3, Vector3};
 use std::path::Path;
@@ -129,20 +130,27 @@ pub fn wall_impact(
     let scene = scene(dx, end, radius, satellite)?;
     let mut sim = crate::validate::simulation::<3>(&scene)?;
     let tag0 = scene.body_count() as u32;
-    let mut coupling: Option<SatelliteCoupling> = match &scene.satellite {
-        Some(s) => Some(s.coupling(&scene.materials, tag0)?),
+    let mut side = match &scene.satellite {
+        Some(s) => Some(RigidSide::new(
+            None,
+            Some(s.bodies(&scene.materials, tag0)?),
+            &sim,
+        )),
         None => None,
     };
     let origin = Point3::origin();
-    let rigid0 = coupling.as_ref().map_or(Vector3::zeros(), |c| {
-        c.world.totals(&origin).linear_momentum
-    });
+    let rigid0 = side
+        .as_ref()
+        .and_then(|r| r.bodies.as_ref())
+        .map_or(Vector3::zeros(), |c| {
+            c.world.totals(&origin).linear_momentum
+        });
     let p0 = sim.particles.momentum();
     let start = Instant::now();
     while sim.time < end {
-        match coupling.as_mut() {
-            Some(c) => c.step(&mut sim, end)?,
-            None => sim.step(end)?,
+        match side.as_mut() {
+            Some(r) => stepper::step_with(&mut sim, r, end)?,
+            None => stepper::step(&mut sim, &mut [&mut Hydro], end)?,
         };
     }
     let wall = start.elapsed().as_secs_f64();
@@ -164,17 +172,17 @@ pub fn wall_impact(
             other += v;
         }
     }
-    let (rigid, woken, whole, woken_p) = match &coupling {
+    let (rigid, woken, whole, woken_p) = match side.as_ref().and_then(|r| r.bodies.as_ref()) {
         Some(c) => (
             c.world.totals(&origin).linear_momentum - rigid0,
-            c.woken_particles(),
-            c.whole_satellite_particles(),
-            c.woken_momentum,
+            c.components.woken_particles(),
+            c.components.whole_satellite_particles(),
+            c.components.woken_momentum,
         ),
         None => (Vector3::zeros(), 0, 0.0, Vector3::zeros()),
     };
     // Conserved: P0 + P_rigid0 + P_woken = other + attached + P_rigid (the woken patch is
-    // counted in the bus too, see `coupling::satellite_coupling`).
+    // counted in the bus too, see `coupling::components`).
     let p0 = Vector3::new(p0[0], p0[1], p0[2]);
     Ok(WallImpact {
         hole,

@@ -1,15 +1,15 @@
-//! The conservation ledger of a [`Handover`] (`crate::coupling::ledger`): its origin and
+//! The conservation ledger of a [`RigidSide`] (`crate::coupling::ledger`): its origin and
 //! scales at the start, and a row of mass, momenta and energies over SPH particles, frozen
 //! fragments and rigid bodies at any time.
 
-use super::Handover;
+use super::RigidSide;
 use crate::coupling::freeze::pad;
 use crate::coupling::ledger::LedgerRow;
 use crate::rigid::BodyId;
 use crate::sim::Simulation;
 use nalgebra::{Point3, Vector3};
 
-impl<const D: usize> Handover<D> {
+impl<const D: usize> RigidSide<D> {
     /// The ledger's origin (the centre of mass at the start) and its momentum scales.
     pub(super) fn start_ledger(&mut self, sim: &Simulation<D>) {
         let p = &sim.particles;
@@ -18,7 +18,7 @@ impl<const D: usize> Handover<D> {
             m += p.m[i];
             first += pad(&p.x[i]) * p.m[i];
         }
-        if let Some(c) = &self.coupling {
+        if let Some(c) = &self.bodies {
             let t = c.world.totals(&Point3::origin());
             let x = c.world.center_of_mass();
             m += t.mass;
@@ -74,11 +74,12 @@ impl<const D: usize> Handover<D> {
             }
         }
         r.frozen_particles = self.frozen_particles();
-        if let Some(c) = &self.coupling {
+        if let Some(c) = &self.bodies {
             let t = c.world.totals(&Point3::from(x0));
-            r.mass_kg += t.mass - c.woken_mass;
-            mom += t.linear_momentum - c.woken_momentum;
-            ang += t.angular_momentum - (c.woken_angular - x0.cross(&c.woken_momentum));
+            r.mass_kg += t.mass - c.components.woken_mass;
+            mom += t.linear_momentum - c.components.woken_momentum;
+            ang += t.angular_momentum
+                - (c.components.woken_angular - x0.cross(&c.components.woken_momentum));
             r.rigid_translational_j = t.kinetic_translational;
             r.rigid_rotational_j = t.kinetic_rotational;
             r.rigid_bodies = (0..c.world.body_count())

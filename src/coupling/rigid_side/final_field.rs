@@ -1,4 +1,4 @@
-//! Whether the debris field is final ([`Handover::final_field`]): no SPH matter is active and
+//! Whether the debris field is final ([`RigidSide::final_field`]): no SPH matter is active and
 //! no two bodies of the rigid world can ever meet at a closing speed at which one of them
 //! would wake. The rest of the flight changes nothing a debris catalogue holds.
 //!
@@ -71,14 +71,14 @@ fn may_meet(a: &Ball, b: &Ball) -> Option<(f64, f64)> {
     (closest <= a.radius + b.radius).then_some((speed, wake))
 }
 
-impl<const D: usize> Handover<D> {
+impl<const D: usize> RigidSide<D> {
     /// `Ok(())` when the debris field is final (module doc), else why not.
     pub fn final_field(&mut self, sim: &Simulation<D>) -> Result<(), NotFinal> {
         let active = sim.active_particles();
         if active > 0 {
             return Err(NotFinal::ActiveParticles(active));
         }
-        let c = self.coupling.as_ref().ok_or(NotFinal::NoRigidWorld)?;
+        let c = self.bodies.as_ref().ok_or(NotFinal::NoRigidWorld)?;
         let balls = self.balls(c);
         let welded = |a: &Ball, b: &Ball| c.world.welded(BodyId(a.body), BodyId(b.body));
         let pair = |i: usize, j: usize| -> Option<NotFinal> {
@@ -117,10 +117,14 @@ impl<const D: usize> Handover<D> {
     /// The bounding sphere, motion and wake speed of every body in the world. A frozen
     /// fragment's wake speed is its own, a satellite component's its link's; a body that is
     /// neither counts as waking on any contact (0).
-    fn balls(&self, c: &SatelliteCoupling) -> Vec<Ball> {
+    fn balls(&self, c: &Bodies) -> Vec<Ball> {
         let w = &c.world;
-        let mut wake: BTreeMap<usize, f64> =
-            c.links.iter().map(|l| (l.body.0, l.wake_speed)).collect();
+        let mut wake: BTreeMap<usize, f64> = c
+            .components
+            .links
+            .iter()
+            .map(|l| (l.body.0, l.wake_speed))
+            .collect();
         wake.extend(self.state.frozen.iter().map(|f| (f.body, f.wake_speed)));
         (0..w.body_count())
             .filter_map(|k| {

@@ -1,9 +1,9 @@
-//! The wake side of [`super::Handover`] (rigid → SPH, module doc of [`super`], **Wake** and
+//! The wake side of [`super::RigidSide`] (rigid → SPH, module doc of [`super`], **Wake** and
 //! **Patches**): predictions, whole wakes, patch wakes held by rings of boundary particles.
 
 use super::*;
 
-impl<const D: usize> Handover<D> {
+impl<const D: usize> RigidSide<D> {
     /// The earliest predicted meeting of `body` with any other body within `window` at two
     /// kernel supports (of its particles, `h`, and of woken matter): (time, closing speed,
     /// other body).
@@ -13,9 +13,9 @@ impl<const D: usize> Handover<D> {
         window: f64,
         h: f64,
     ) -> Option<(f64, f64, BodyId)> {
-        let c = self.coupling.as_ref()?;
+        let c = self.bodies.as_ref()?;
         let (v, _) = c.world.velocity(body)?;
-        let target = 2.0 * (h + h.max(c.options.h));
+        let target = 2.0 * (h + h.max(c.h()));
         let shapes = c.world.shapes(body);
         nearest_hit(&c.world, &shapes, &v, &[body], window, target)
             .map(|(hit, other)| (hit.toi, hit.closing_speed, other))
@@ -31,7 +31,7 @@ impl<const D: usize> Handover<D> {
         let Some(o) = self.options else {
             return Ok(false);
         };
-        let Some(c) = self.coupling.as_ref() else {
+        let Some(c) = self.bodies.as_ref() else {
             return Ok(false);
         };
         let cfl = sim.options.timestep.cfl;
@@ -118,7 +118,7 @@ impl<const D: usize> Handover<D> {
     /// Removes the boundary particles that hold `body`'s patches (they are copies of its
     /// stored particles) from the solver and the boundary set.
     fn detach(&mut self, sim: &mut Simulation<D>, body: BodyId) {
-        let Some(c) = self.coupling.as_mut() else {
+        let Some(c) = self.bodies.as_mut() else {
             return;
         };
         let gone: std::collections::BTreeSet<u64> =
@@ -146,7 +146,7 @@ impl<const D: usize> Handover<D> {
         point: Option<Point3<f64>>,
     ) -> Result<(), SimError> {
         self.detach(sim, BodyId(f.body));
-        let Some(c) = self.coupling.as_mut() else {
+        let Some(c) = self.bodies.as_mut() else {
             return Ok(());
         };
         let b = BodyId(f.body);
@@ -242,7 +242,7 @@ impl<const D: usize> Handover<D> {
             };
             let in_ring: Vec<bool> = piece.x.iter().map(|x| grid.within(x, ring)).collect();
             let mut copy = piece.clone().split_off(&in_ring);
-            if let Some(c) = self.coupling.as_mut() {
+            if let Some(c) = self.bodies.as_mut() {
                 let first = c
                     .next_id
                     .max(sim.particles.id.iter().copied().max().map_or(0, |m| m + 1));

@@ -1,9 +1,9 @@
-//! The freeze side of [`super::Handover`] (SPH → rigid, module doc of [`super`], rules 1–4′):
+//! The freeze side of [`super::RigidSide`] (SPH → rigid, module doc of [`super`], rules 1–4′):
 //! the groups, their dwell and bound clocks, the rigid fit and the bodies.
 
 use super::*;
 
-impl<const D: usize> Handover<D> {
+impl<const D: usize> RigidSide<D> {
     /// Checks every fragment against the freeze criteria (module doc) and freezes those that
     /// have met them for the dwell time.
     pub(super) fn freeze_check(
@@ -35,7 +35,7 @@ impl<const D: usize> Handover<D> {
             .collect();
         let groups = groups_within(&p.x, &reach, &p.m);
         // Fixed particles that are boundary rings of a live body (rule 5: attached groups).
-        let ring_of: BTreeMap<u64, BodyId> = match self.coupling.as_ref() {
+        let ring_of: BTreeMap<u64, BodyId> = match self.bodies.as_ref() {
             Some(c) => (0..c.boundary.len())
                 .filter(|&k| c.world.is_active(c.boundary.body[k]))
                 .map(|k| (c.boundary.id[k], c.boundary.body[k]))
@@ -217,13 +217,13 @@ impl<const D: usize> Handover<D> {
             // would be a rapier contact, as the wake rule leaves it (a patch lying against
             // the frame or board next to it, at a few m/s, never froze, and its SPH steps
             // never ended).
-            if let Some(c) = self.coupling.as_ref() {
+            if let Some(c) = self.bodies.as_ref() {
                 let pose = Isometry3::from_parts(
                     Translation3::from(fit.com.coords),
                     UnitQuaternion::identity(),
                 );
                 let shapes = [(shape.as_ref(), pose)];
-                let target = 2.0 * (h_max + h_max.max(c.options.h));
+                let target = 2.0 * (h_max + h_max.max(c.h()));
                 let skip = &sets.holders[f];
                 let hit = nearest_hit(&c.world, &shapes, &fit.velocity, skip, horizon, target);
                 if hit.is_some_and(|(h, _)| h.closing_speed >= wake_speed) {
@@ -293,7 +293,7 @@ impl<const D: usize> Handover<D> {
         if holders.is_empty() {
             return None;
         }
-        let c = self.coupling.as_mut()?;
+        let c = self.bodies.as_mut()?;
         let ke = |w: &RigidWorld| {
             let t = w.totals(&Point3::origin());
             t.kinetic_translational + t.kinetic_rotational

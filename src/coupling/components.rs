@@ -1,15 +1,12 @@
-//! [`SatelliteCoupling`]: a satellite's rigid world stepped together with the SPH matter, with
-//! dormant components woken where they are hit ([`super::wake`]) and woken patches held by
-//! their boundary particles ([`super::boundary`]).
-//!
-//! One coupled step (the SPH step dt, `docs/architecture.md` § Time):
-//! `wake check → dt = SPH vote → F(t) → rigid step(dt) → place boundary at t+dt → SPH step →
-//! F(t+dt) → body impulse ½dt(F(t)+F(t+dt))`.
+//! [`Components`]: a satellite's dormant components and their wake ([`super::wake`]): a
+//! component predicted to be hit above its wake speed becomes SPH, a patch about the contact
+//! held by a ring of boundary particles ([`super::boundary`]) or, when smaller than the wake
+//! radius, whole.
 //!
 //! **Mass accounting.** A body keeps its full URDF mass and inertia while a patch of it is
 //! awake and attached: the patch particles (mass ρ0 Δx³ each) are counted twice, once in the
-//! body and once as SPH. The double count is recorded ([`SatelliteCoupling::woken_mass`],
-//! [`SatelliteCoupling::woken_momentum`]) so that P_rigid + P_SPH − P_woken is the conserved
+//! body and once as SPH. The double count is recorded ([`Components::woken_mass`],
+//! [`Components::woken_momentum`]) so that P_rigid + P_SPH − P_woken is the conserved
 //! total. A component woken whole is retired from the rigid world instead (its joints
 //! removed), so its mass lives only in its particles (ρ0 Δx³ each: a homogenised link's URDF
 //! mass differs from its lattice's, reported in the [`WakeEvent`]).
@@ -25,20 +22,18 @@
 //! through a patch: a new lattice there would overlap it), nor matter within
 //! (wake radius + ring + 2h) of a patch centre (it meets the patch's SPH matter). An arrival nearer an
 //! existing patch than 2 (wake radius + ring) wakes nothing (the patch does not grow;
-//! counted in [`SatelliteCoupling::near_patch_arrivals`]). Slow contacts of SPH matter
+//! counted in [`Components::near_patch_arrivals`]). Slow contacts of SPH matter
 //! with a dormant component (below `wake_speed`) are not resolved: rapier sees only rigid
 //! bodies, so it handles rigid–rigid contacts and SPH matter below the wake speed passes.
 
 use super::boundary::BoundarySet;
-use super::error::CouplingError;
 use super::wake::{
     patch_points, predict, ArrivalRule, Candidates, LatticeShape, RigidMotion, WakeOptions,
     WokenPoint,
 };
-use crate::rigid::{BodyId, JointBreak, RigidWorld, Satellite};
+use crate::rigid::{BodyId, RigidWorld};
 use crate::sim::{SimError, Simulation};
 use crate::sph::particles::NewParticle;
-use crate::sph::timestep::DtVote;
 use crate::sph::Vector;
 use nalgebra::{Point3, Vector3};
 
@@ -95,183 +90,56 @@ pub struct WakeEvent {
     pub mass: f64,
 }
 
-/// A satellite's rigid world coupled to the SPH matter.
-pub struct SatelliteCoupling {
-    /// The rapier world.
-    pub world: RigidWorld,
-    /// The loaded satellite.
-    pub satellite: Satellite,
+/// A satellite's components (none in a scene without a satellite) and what their wakes did.
+#[derive(Clone, Debug)]
+pub struct Components {
     /// Components in URDF order.
     pub links: Vec<CouplingLink>,
-    /// Boundary particles of every patch.
-    pub boundary: BoundarySet,
-    /// Wake settings.
+    /// Wake settings (the smoothing length `h` is that of the matter the bodies meet).
     pub options: WakeOptions,
     /// `Particles::body` of the particles of link k is `body_tag0 + k`.
     pub body_tag0: u32,
     /// Wakes so far.
     pub events: Vec<WakeEvent>,
-    /// Joints broken so far.
-    pub joint_breaks: Vec<JointBreak>,
-    /// Σ of the impulses applied to the bodies through boundary particles, N s.
-    pub impulse: Vector3<f64>,
     /// Σ m of active woken particles of patches (also still in their body), kg.
     pub woken_mass: f64,
     /// Σ m v of those particles at the moment they woke, kg m/s.
     pub woken_momentum: Vector3<f64>,
     /// Σ m x × v (about the origin) of those particles at the moment they woke, kg m²/s.
     pub woken_angular: Vector3<f64>,
-    /// The smallest particle id never used (frozen matter, outside the solver, keeps its ids):
-    /// woken lattice particles are numbered from here.
-    pub next_id: u64,
     /// Arrivals above the wake speed on a patched component too near its patches for another
     /// (coupled steps at which one was predicted).
     pub near_patch_arrivals: u64,
 }
 
-/// What of a [`SatelliteCoupling`] changes in a run, for checkpoints (the rest is rebuilt from
-/// the deck; the rigid world is saved on its own, [`RigidWorld::save`]).
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
-pub struct CouplingState {
-    /// State of each component, in URDF order.
-    pub links: Vec<LinkWake>,
-    /// Boundary particles.
-    pub boundary: BoundarySet,
-    /// Wake settings (a handover's own world sets them at its first freeze).
-    pub options: WakeOptions,
-    /// Wakes so far.
-    pub events: Vec<WakeEvent>,
-    /// Joints broken so far.
-    pub joint_breaks: Vec<JointBreak>,
-    /// Σ impulse through boundary particles.
-    pub impulse: Vector3<f64>,
-    /// Double-counted mass, momentum and angular momentum of patches.
-    pub woken: (f64, Vector3<f64>, Vector3<f64>),
-    /// The smallest unused particle id.
-    pub next_id: u64,
-    /// Patch centres of each component (body frame), in URDF order (empty in checkpoints
-    /// written before several patches per component: such a component stays one patch).
-    #[serde(default)]
-    pub patches: Vec<Vec<[f64; 3]>>,
-    /// [`SatelliteCoupling::near_patch_arrivals`].
-    #[serde(default)]
-    pub near_patch_arrivals: u64,
-}
-
-/// The entries of `a` at `keep`.
-/// Scales the masses of `new` (a component woken whole, no boundary particle) to `mass` and
-/// shifts their velocities by one vector so that their momentum is `mass · v_com`; returns
-/// their mass. The velocity field v + ω × r of the lattice points already has that momentum to
-/// within ω × (lattice centroid − centre of mass) · mass.
-fn carry_body<const D: usize>(new: &mut [NewParticle<D>], mass: f64, v_com: &Vector3<f64>) -> f64 {
-    let laid: f64 = new.iter().map(|q| q.m).sum();
-    if !(laid > 0.0 && mass > 0.0) {
-        return laid;
-    }
-    let scale = mass / laid;
-    for q in new.iter_mut() {
-        q.m *= scale;
-    }
-    let p: Vector3<f64> = new.iter().map(|q| pad(&q.v) * q.m).sum();
-    let dv = (v_com * mass - p) / mass;
-    for q in new.iter_mut() {
-        for d in 0..D {
-            q.v[d] += dv[d];
-        }
-    }
-    mass
-}
-
-fn select<T: Copy>(a: &[T], keep: &[usize]) -> Vec<T> {
-    keep.iter().map(|&i| a[i]).collect()
-}
-
-fn pad<const D: usize>(v: &Vector<D>) -> Vector3<f64> {
-    Vector3::from_fn(|k, _| if k < D { v[k] } else { 0.0 })
-}
-
-impl SatelliteCoupling {
-    /// Couples a loaded satellite; `links` in URDF order.
-    pub fn new(
-        world: RigidWorld,
-        satellite: Satellite,
-        links: Vec<CouplingLink>,
-        options: WakeOptions,
-        body_tag0: u32,
-    ) -> Self {
-        Self {
-            world,
-            satellite,
+impl Components {
+    /// A satellite's components, `links` in URDF order, woken with `options`; the particles of
+    /// link k carry the body tag `body_tag0 + k`.
+    pub fn new(links: Vec<CouplingLink>, options: WakeOptions, body_tag0: u32) -> Self {
+        Components {
             links,
-            boundary: BoundarySet::default(),
             options,
             body_tag0,
             events: Vec::new(),
-            joint_breaks: Vec::new(),
-            impulse: Vector3::zeros(),
             woken_mass: 0.0,
             woken_momentum: Vector3::zeros(),
             woken_angular: Vector3::zeros(),
-            next_id: 0,
             near_patch_arrivals: 0,
         }
     }
 
-    /// The run-time state, for a checkpoint.
-    pub fn state(&self) -> CouplingState {
-        CouplingState {
-            links: self.links.iter().map(|l| l.state).collect(),
-            boundary: self.boundary.clone(),
-            options: self.options,
-            events: self.events.clone(),
-            joint_breaks: self.joint_breaks.clone(),
-            impulse: self.impulse,
-            woken: (self.woken_mass, self.woken_momentum, self.woken_angular),
-            next_id: self.next_id,
-            patches: self
-                .links
-                .iter()
-                .map(|l| l.patches.iter().map(|c| [c.x, c.y, c.z]).collect())
-                .collect(),
-            near_patch_arrivals: self.near_patch_arrivals,
-        }
-    }
-
-    /// Puts back a checkpoint's state and rigid world into a coupling rebuilt from the deck;
-    /// an error when the component count does not match.
-    pub fn restore_state(
-        &mut self,
-        s: CouplingState,
-        world: RigidWorld,
-    ) -> Result<(), CouplingError> {
-        if s.links.len() != self.links.len() {
-            return Err(CouplingError::Components {
-                checkpoint: s.links.len(),
-                deck: self.links.len(),
-            });
-        }
-        for (k, (l, st)) in self.links.iter_mut().zip(s.links).enumerate() {
-            l.state = st;
-            l.patches = s.patches.get(k).map_or(Vec::new(), |p| {
-                p.iter().map(|&[x, y, z]| Point3::new(x, y, z)).collect()
-            });
-        }
-        self.near_patch_arrivals = s.near_patch_arrivals;
-        self.world = world;
-        self.boundary = s.boundary;
-        self.options = s.options;
-        self.events = s.events;
-        self.joint_breaks = s.joint_breaks;
-        self.impulse = s.impulse;
-        (self.woken_mass, self.woken_momentum, self.woken_angular) = s.woken;
-        self.next_id = s.next_id;
-        Ok(())
-    }
-
-    fn motion(&self, b: BodyId) -> Option<RigidMotion> {
-        let com = self.world.com(b)?;
-        let (v, w) = self.world.velocity(b)?;
-        Some(RigidMotion { com, v, w })
+    /// No component (a scene without a satellite): nothing wakes; `h` is the smoothing length
+    /// of the matter the bodies meet (the debris frozen into them).
+    pub fn none(h: f64) -> Self {
+        let options = WakeOptions {
+            wake_speed: f64::INFINITY,
+            wake_radius: 0.0,
+            spacing: h,
+            h,
+            lookahead_steps: 5.0,
+            ring: 0.0,
+        };
+        Self::new(Vec::new(), options, u32::MAX)
     }
 
     /// Particles a whole-satellite lattice would need at the wake spacing (volume / Δx³ of
@@ -288,10 +156,21 @@ impl SatelliteCoupling {
             .sum()
     }
 
+    /// Number of active particles woken from components so far.
+    pub fn woken_particles(&self) -> usize {
+        self.events.iter().map(|e| e.active).sum()
+    }
+
     /// Checks every dormant or patched component for a predicted contact above its wake speed
     /// and wakes it (a patch, another patch far from its others, or whole when it is smaller
     /// than the wake radius).
-    pub fn wake<const D: usize>(&mut self, sim: &mut Simulation<D>) -> Result<(), SimError> {
+    pub fn wake<const D: usize>(
+        &mut self,
+        world: &mut RigidWorld,
+        rings: &mut BoundarySet,
+        next_id: &mut u64,
+        sim: &mut Simulation<D>,
+    ) -> Result<(), SimError> {
         if self.links.iter().all(|l| !self.checked(l)) {
             return Ok(());
         }
@@ -312,7 +191,7 @@ impl SatelliteCoupling {
             }
             let tag = self.body_tag0 + k as u32;
             let body = self.links[k].body;
-            let (Some(motion), Some(pose)) = (self.motion(body), self.world.pose(body)) else {
+            let (Some(motion), Some(pose)) = (motion(world, body), world.pose(body)) else {
                 continue;
             };
             let centres: Vec<Point3<f64>> =
@@ -350,7 +229,7 @@ impl SatelliteCoupling {
                     tag: &filtered.4,
                 }
             };
-            let shapes = self.world.shapes(body);
+            let shapes = world.shapes(body);
             let arrival = predict(
                 &shapes,
                 &motion,
@@ -376,7 +255,15 @@ impl SatelliteCoupling {
             wakes.push((k, contact));
         }
         for (k, contact) in wakes {
-            self.wake_link(sim, k, &contact.point, contact.closing_speed)?;
+            self.wake_link(
+                world,
+                rings,
+                next_id,
+                sim,
+                k,
+                &contact.point,
+                contact.closing_speed,
+            )?;
         }
         Ok(())
     }
@@ -393,8 +280,12 @@ impl SatelliteCoupling {
         }
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn wake_link<const D: usize>(
         &mut self,
+        world: &mut RigidWorld,
+        rings: &mut BoundarySet,
+        next_id: &mut u64,
         sim: &mut Simulation<D>,
         k: usize,
         point: &Point3<f64>,
@@ -403,7 +294,7 @@ impl SatelliteCoupling {
         let o = self.options;
         let link = &self.links[k];
         let body = link.body;
-        let (Some(pose), Some(motion)) = (self.world.pose(body), self.motion(body)) else {
+        let (Some(pose), Some(motion)) = (world.pose(body), motion(world, body)) else {
             return Ok(());
         };
         let size = link
@@ -453,8 +344,8 @@ impl SatelliteCoupling {
             .copied()
             .max()
             .map_or(0, |m| m + 1)
-            .max(self.next_id);
-        self.next_id = first_id + points.len() as u64;
+            .max(*next_id);
+        *next_id = first_id + points.len() as u64;
         let mut new = Vec::with_capacity(points.len());
         let (mut active, mut mass, mut mom, mut ang) = (0, 0.0, Vector3::zeros(), Vector3::zeros());
         for (n, (q, &vol)) in points.iter().zip(&volumes).enumerate() {
@@ -472,7 +363,7 @@ impl SatelliteCoupling {
                 h: o.h,
             });
             if q.boundary {
-                self.boundary.push(first_id + n as u64, body, q.local);
+                rings.push(first_id + n as u64, body, q.local);
             } else {
                 active += 1;
                 mass += rho * vol;
@@ -485,10 +376,10 @@ impl SatelliteCoupling {
             // estimate (and the lattice centroid is its centre of mass only to the lattice's
             // offsets): the woken matter takes the body's mass and momentum exactly, so that
             // mass and momentum pass to round-off.
-            if let Some(m_body) = self.world.mass(body) {
+            if let Some(m_body) = world.mass(body) {
                 mass = carry_body(&mut new, m_body, &motion.v);
             }
-            self.world.retire(body);
+            world.retire(body);
             self.links[k].state = LinkWake::Whole;
         } else {
             self.links[k].state = LinkWake::Patch;
@@ -510,128 +401,42 @@ impl SatelliteCoupling {
         });
         sim.add_particles(&new, first_id)
     }
-
-    /// One coupled step that does not pass `t_limit` (see the module doc).
-    pub fn step<const D: usize>(
-        &mut self,
-        sim: &mut Simulation<D>,
-        t_limit: f64,
-    ) -> Result<DtVote, SimError> {
-        self.wake(sim)?;
-        let dt = sim.propose_dt(t_limit).dt;
-        let nb = self.world.body_count();
-        let attached = !self.boundary.is_empty();
-        let f_old = if attached {
-            self.boundary.wrench(&sim.particles, &self.world, nb)
-        } else {
-            Vec::new()
-        };
-        let ev = self.world.step(dt);
-        self.joint_breaks.extend(ev.joint_breaks);
-        if attached {
-            self.boundary.place(&mut sim.particles, &self.world);
-        }
-        let vote = sim.step(t_limit)?;
-        if attached {
-            let f_new = self.boundary.wrench(&sim.particles, &self.world, nb);
-            for (b, (old, new)) in f_old.iter().zip(&f_new).enumerate() {
-                let j = (old.0 + new.0) * (0.5 * vote.dt);
-                let l = (old.1 + new.1) * (0.5 * vote.dt);
-                if j != Vector3::zeros() || l != Vector3::zeros() {
-                    self.world.apply_impulse(BodyId(b), j, l);
-                    self.impulse += j;
-                }
-            }
-        }
-        Ok(vote)
-    }
-
-    /// Σ m v of the SPH particles that are not boundary particles, kg m/s.
-    pub fn sph_momentum<const D: usize>(&self, sim: &Simulation<D>) -> Vector3<f64> {
-        let p = &sim.particles;
-        (0..p.len())
-            .filter(|&i| !p.fixed[i])
-            .fold(Vector3::zeros(), |a, i| a + pad(&p.v[i]) * p.m[i])
-    }
-
-    /// Number of active particles woken from components so far.
-    pub fn woken_particles(&self) -> usize {
-        self.events.iter().map(|e| e.active).sum()
-    }
-
-    /// One row per body of the world, for the snapshots' `rigid/…` datasets
-    /// ([`BodyRows`]).
-    pub fn body_rows(&self) -> BodyRows {
-        let n = self.world.body_count();
-        let mut cols: [Vec<f64>; 8] = Default::default();
-        let (mut names, mut active, mut ids) = (Vec::new(), Vec::new(), Vec::new());
-        for b in 0..n {
-            let id = BodyId(b);
-            let (Some(pose), Some((v, w)), Some(c), Some(m)) = (
-                self.world.pose(id),
-                self.world.velocity(id),
-                self.world.com(id),
-                self.world.mass(id),
-            ) else {
-                continue;
-            };
-            let (bc, be) = self
-                .world
-                .local_box(id)
-                .unwrap_or((Point3::origin(), Vector3::zeros()));
-            let q = pose.rotation.quaternion();
-            cols[0].extend(pose.translation.vector.iter());
-            cols[1].extend([q.w, q.i, q.j, q.k]);
-            cols[2].extend(v.iter());
-            cols[3].extend(w.iter());
-            cols[4].push(m);
-            cols[5].extend([c.x, c.y, c.z]);
-            cols[6].extend(bc.coords.iter());
-            cols[7].extend(be.iter());
-            ids.push(b as u64);
-            names.push(self.world.body_name(id).unwrap_or("").to_string());
-            active.push(u32::from(self.world.is_active(id)));
-        }
-        let columns = BodyRows::COLUMNS
-            .into_iter()
-            .zip(cols)
-            .map(|((name, width), data)| (name, width, data))
-            .collect();
-        BodyRows {
-            id: ids,
-            name: names,
-            active,
-            columns,
-        }
-    }
 }
 
-/// The bodies of a rigid world, one row each, as plain columns.
-#[derive(Clone, Debug, PartialEq)]
-pub struct BodyRows {
-    /// Body index.
-    pub id: Vec<u64>,
-    /// Body name.
-    pub name: Vec<String>,
-    /// 1 while in the world, 0 once retired.
-    pub active: Vec<u32>,
-    /// (name, width, row-major data) of each column of [`BodyRows::COLUMNS`].
-    pub columns: Vec<(&'static str, usize, Vec<f64>)>,
+/// Scales the masses of `new` (a component woken whole, no boundary particle) to `mass` and
+/// shifts their velocities by one vector so that their momentum is `mass · v_com`; returns
+/// their mass. The velocity field v + ω × r of the lattice points already has that momentum to
+/// within ω × (lattice centroid − centre of mass) · mass.
+fn carry_body<const D: usize>(new: &mut [NewParticle<D>], mass: f64, v_com: &Vector3<f64>) -> f64 {
+    let laid: f64 = new.iter().map(|q| q.m).sum();
+    if !(laid > 0.0 && mass > 0.0) {
+        return laid;
+    }
+    let scale = mass / laid;
+    for q in new.iter_mut() {
+        q.m *= scale;
+    }
+    let p: Vector3<f64> = new.iter().map(|q| pad(&q.v) * q.m).sum();
+    let dv = (v_com * mass - p) / mass;
+    for q in new.iter_mut() {
+        for d in 0..D {
+            q.v[d] += dv[d];
+        }
+    }
+    mass
 }
 
-impl BodyRows {
-    /// The f64 columns and their widths: `position` (body frame origin, m), `orientation`
-    /// (unit quaternion w, x, y, z), `linear_velocity` (of the centre of mass, m/s),
-    /// `angular_velocity` (rad/s), `mass` (kg), `center_of_mass` (m), `box_center` and
-    /// `box_half_extents` (collider box in the body frame, m).
-    pub const COLUMNS: [(&'static str, usize); 8] = [
-        ("position", 3),
-        ("orientation", 4),
-        ("linear_velocity", 3),
-        ("angular_velocity", 3),
-        ("mass", 1),
-        ("center_of_mass", 3),
-        ("box_center", 3),
-        ("box_half_extents", 3),
-    ];
+/// The entries of `a` at `keep`.
+fn select<T: Copy>(a: &[T], keep: &[usize]) -> Vec<T> {
+    keep.iter().map(|&i| a[i]).collect()
+}
+
+fn pad<const D: usize>(v: &Vector<D>) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| if k < D { v[k] } else { 0.0 })
+}
+
+fn motion(world: &RigidWorld, b: BodyId) -> Option<RigidMotion> {
+    let com = world.com(b)?;
+    let (v, w) = world.velocity(b)?;
+    Some(RigidMotion { com, v, w })
 }
