@@ -40,7 +40,8 @@
 //!   time-step vote, the KDK integrator. Const generic dimension D ∈ {1,2,3}.
 //! - [`sim`]: `Simulation<D>`, the SPH step as named stages; only what the scene needs runs (no
 //!   strength pass without a solid, no summation pass with continuity density, no viscosity
-//!   terms with α = β = 0, no h update with constant h); its scalar state for checkpoints; the
+//!   terms with α = β = 0, no h update with constant h), strength and damage as packages of
+//!   that step with hooks at its stages ([`sim::physics`]); its scalar state for checkpoints; the
 //!   packages of a step ([`sim::Package`]: prepare, vote, hooks before and after a step; the SPH
 //!   matter's [`sim::Hydro`]) and the one stepper ([`sim::stepper`]) that asks every package
 //!   for its vote and takes the smallest; the typed vote and limiter of a step ([`sim::Vote`],

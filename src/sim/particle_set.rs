@@ -132,7 +132,7 @@ impl<const D: usize> Simulation<D> {
             &p.id[old..],
             &p.material[old..],
             &volume,
-            &self.damage,
+            &self.models.damage,
             stream,
         );
         flaws.count[old..].copy_from_slice(&added.count);
