@@ -113,6 +113,7 @@ pub fn write_checkpoint<const D: usize>(
         f.push(("eps_dot".into(), s(&st.eps_dot)));
         f.push(("spacing".into(), s(&st.spacing)));
         f.push(("damage".into(), s(&st.damage)));
+        f.push(("plastic_work".into(), s(&st.plastic_work)));
         if let Some(fl) = &st.flaws {
             f.push(("flaw_count".into(), FieldData::U32(fl.count.clone())));
             f.push(("flaw_eps_min".into(), s(&fl.eps_min)));
@@ -290,6 +291,12 @@ pub fn read_checkpoint<const D: usize>(path: &Path) -> Result<Checkpoint<D>, IoE
             grad_v: mats("grad_v")?,
             spacing: sc("spacing")?,
             damage: sc("damage")?,
+            // Checkpoints written before W_p existed have none: zeros.
+            plastic_work: if frame.field("plastic_work").is_some() {
+                sc("plastic_work")?
+            } else {
+                vec![0.0; n]
+            },
             flaws: if frame.field("flaw_count").is_some() {
                 Some(FlawSet {
                     count: {

@@ -104,6 +104,7 @@ fn radial_return<const D: usize>(p: &mut Particles<D>, m: &Models, accumulate: b
         let ctx = ReturnCtx {
             material: &p.material,
             e: &p.e,
+            rho: &p.rho,
             p: &p.p,
             strength: &m.strength,
             damage: &m.damage,

@@ -39,6 +39,10 @@ pub struct StressFields<const D: usize> {
     pub spacing: Vec<f64>,
     /// Damage D ∈ [0, 1] (zero without a damage model).
     pub damage: Vec<f64>,
+    /// Plastic work per unit mass W_p = Σ Y Δε_p/ρ, J/kg (the heat source of Taylor–Quinney
+    /// heating, [`crate::material::strength::TemperatureSource`]).
+    #[serde(default)]
+    pub plastic_work: Vec<f64>,
     /// Weibull flaws of every particle (only with a Grady–Kipp damage model; particles of
     /// other materials hold none).
     pub flaws: Option<FlawSet>,
@@ -57,6 +61,7 @@ impl<const D: usize> StressFields<D> {
             grad_v: vec![Matrix::<D>::zeros(); n],
             spacing,
             damage: vec![0.0; n],
+            plastic_work: vec![0.0; n],
             flaws: None,
         }
     }
@@ -71,6 +76,7 @@ impl<const D: usize> StressFields<D> {
         apply(&mut self.grad_v, perm);
         apply(&mut self.spacing, perm);
         apply(&mut self.damage, perm);
+        apply(&mut self.plastic_work, perm);
         if let Some(f) = self.flaws.as_mut() {
             apply(&mut f.count, perm);
             apply(&mut f.eps_min, perm);
@@ -91,6 +97,7 @@ impl<const D: usize> StressFields<D> {
             grad_v: split_by(&mut self.grad_v, take),
             spacing: split_by(&mut self.spacing, take),
             damage: split_by(&mut self.damage, take),
+            plastic_work: split_by(&mut self.plastic_work, take),
             flaws: self.flaws.as_mut().map(|f| FlawSet {
                 count: split_by(&mut f.count, take),
                 eps_min: split_by(&mut f.eps_min, take),
@@ -111,6 +118,9 @@ impl<const D: usize> StressFields<D> {
         self.grad_v.append(&mut other.grad_v);
         self.spacing.append(&mut other.spacing);
         self.damage.append(&mut other.damage);
+        // Fields saved before W_p existed come back empty: zeros.
+        other.plastic_work.resize(n, 0.0);
+        self.plastic_work.append(&mut other.plastic_work);
         if let Some(f) = self.flaws.as_mut() {
             match other.flaws {
                 Some(mut o) => {
@@ -140,6 +150,7 @@ impl<const D: usize> StressFields<D> {
         self.grad_v.resize(n, Matrix::<D>::zeros());
         self.spacing.extend_from_slice(spacing);
         self.damage.resize(n, 0.0);
+        self.plastic_work.resize(n, 0.0);
         if let Some(f) = self.flaws.as_mut() {
             f.count.resize(n, 0);
             f.eps_min.resize(n, f64::INFINITY);
@@ -225,6 +236,8 @@ pub struct ReturnCtx<'a> {
     pub material: &'a [u32],
     /// Specific internal energy per particle, J/kg.
     pub e: &'a [f64],
+    /// Density per particle, kg/m^D (the plastic work per unit mass).
+    pub rho: &'a [f64],
     /// Pressure per particle, Pa (the triaxiality of the damage model).
     pub p: &'a [f64],
     /// Strength constants per material.
@@ -235,20 +248,26 @@ pub struct ReturnCtx<'a> {
 
 /// Radial return to the von Mises surface: where √(3 J2) > Y, S ← S Y/√(3 J2). With
 /// `accumulate`, the plastic strain grows by Δε_p = (√(3 J2) − Y)/(3G) (Wilkins 1964) and, with
-/// a Johnson–Cook damage model, D by Δε_p/ε_f (module doc of `material::damage`).
+/// a Johnson–Cook damage model, D by Δε_p/ε_f (module doc of `material::damage`), and the
+/// plastic work per unit mass W_p by Y Δε_p/ρ. The temperature of the yield law is the one of
+/// [`StrengthParams::thermal_energy`]: from e, or from β W_p with Taylor–Quinney heating.
 pub fn plastic_return<const D: usize>(st: &mut StressFields<D>, ctx: &ReturnCtx, accumulate: bool) {
     let eps_dot = &st.eps_dot;
+    let n = st.s.len();
+    st.plastic_work.resize(n, 0.0);
     st.s.par_iter_mut()
         .zip(st.eps_p.par_iter_mut())
         .zip(st.damage.par_iter_mut())
+        .zip(st.plastic_work.par_iter_mut())
         .enumerate()
         .with_min_len(PAR_MIN_LEN)
-        .for_each(|(i, ((s, eps_p), dmg))| {
+        .for_each(|(i, (((s, eps_p), dmg), wp))| {
             let mat = ctx.material[i] as usize;
             let Some(sp) = &ctx.strength[mat] else {
                 return;
             };
-            let y = sp.yield_stress(*eps_p, eps_dot[i], ctx.e[i]);
+            let heat = sp.thermal_energy(ctx.e[i], *wp);
+            let y = sp.yield_stress(*eps_p, eps_dot[i], heat);
             let seq = (3.0 * j2(s)).sqrt();
             if seq > y {
                 let f = if seq > 0.0 { y / seq } else { 0.0 };
@@ -256,9 +275,10 @@ pub fn plastic_return<const D: usize>(st: &mut StressFields<D>, ctx: &ReturnCtx,
                 if accumulate {
                     let deps = (seq - y) / (3.0 * sp.shear_modulus);
                     *eps_p += deps;
+                    *wp += y * deps / ctx.rho[i];
                     if let Some(Some(Damage::JohnsonCook(jc))) = ctx.damage.get(mat) {
                         let sigma_star = if seq > 0.0 { -ctx.p[i] / seq } else { 0.0 };
-                        let t_star = sp.homologous_temperature(ctx.e[i]).unwrap_or(0.0);
+                        let t_star = sp.homologous_temperature(heat).unwrap_or(0.0);
                         let ef = jc.failure_strain(sigma_star, eps_dot[i], t_star);
                         *dmg = (*dmg + deps / ef).min(1.0);
                     }
@@ -307,4 +327,50 @@ pub fn elastic_energy<const D: usize>(
             None => 0.0,
         })
         .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::strength::YieldLaw;
+
+    #[test]
+    fn radial_return_adds_the_plastic_work_y_deps_over_rho() {
+        // S = diag(2a, −a, −a): √(3 J2) = 3a = 300 MPa against Y = 100 MPa, G = 40 GPa:
+        // Δε_p = 200 MPa/(3G) and W_p = Y Δε_p/ρ.
+        let (y, g, rho) = (100e6, 40e9, 8000.0);
+        let mut st = StressFields::<3>::new(vec![1e-3]);
+        st.s[0] = Matrix::<3>::from_diagonal(&nalgebra::Vector3::new(200e6, -100e6, -100e6));
+        let strength = [Some(StrengthParams {
+            shear_modulus: g,
+            law: YieldLaw::Plastic {
+                y0: y,
+                hardening: 0.0,
+            },
+            melt_temperature: None,
+            specific_heat: None,
+            taylor_quinney: Some(0.9),
+        })];
+        let ctx = ReturnCtx {
+            material: &[0],
+            e: &[0.0],
+            rho: &[rho],
+            p: &[0.0],
+            strength: &strength,
+            damage: &[],
+        };
+        plastic_return(&mut st, &ctx, false);
+        assert_eq!(st.plastic_work[0], 0.0, "no accumulation asked");
+        st.s[0] = Matrix::<3>::from_diagonal(&nalgebra::Vector3::new(200e6, -100e6, -100e6));
+        plastic_return(&mut st, &ctx, true);
+        let deps = 200e6 / (3.0 * g);
+        assert!((st.eps_p[0] - deps).abs() < 1e-15);
+        let wp = y * deps / rho;
+        assert!(
+            (st.plastic_work[0] - wp).abs() < 1e-12 * wp,
+            "{}",
+            st.plastic_work[0]
+        );
+        assert!(((3.0 * j2(&st.s[0])).sqrt() - y).abs() < 1e-6);
+    }
 }

@@ -132,9 +132,9 @@ fn per_particle(d: usize, h_over_dx: f64, strength: bool, damage: bool) -> f64 {
     let fields = 8.0 + 4.0 + 4.0 + 1.0 + 3.0 * df * 8.0 + 11.0 * 8.0;
     let half = (2.0 * df + 3.0) * 8.0;
     let verlet = df * 8.0 + 16.0 + 8.0;
-    // S, dS/dt, S at the half step, ∇v; ε_p, ε̇, spacing, damage; flaw count and strains.
+    // S, dS/dt, S at the half step, ∇v; ε_p, ε̇, spacing, damage, W_p; flaw count and strains.
     let stress = match strength {
-        true => 4.0 * df * df * 8.0 + 4.0 * 8.0,
+        true => 4.0 * df * df * 8.0 + 5.0 * 8.0,
         false => 0.0,
     } + if damage { 20.0 } else { 0.0 };
     // Neighbours within the support 2h and candidates within 2h plus the Verlet skin, u32

@@ -59,6 +59,7 @@ impl ElasticPlastic {
             },
             melt_temperature: m.melt_temperature,
             specific_heat: m.specific_heat,
+            taylor_quinney: None,
         })
     }
 }

@@ -8,13 +8,15 @@
 //! The deviatoric stress is evolved by Hooke's law with the Jaumann rate and returned radially
 //! to the von Mises surface √(3 J2) ≤ Y (Wilkins 1964; Libersky & Petschek 1991), in
 //! [`crate::sph::stress`]. Strength vanishes above melt (homologous temperature T* ≥ 1, with
-//! T = T_room + e / c_p) in every model that knows its melt temperature.
+//! T = T_room + e / c_p) in every model that knows its melt temperature. Johnson–Cook may take
+//! its temperature from the plastic work instead (T = T_room + β W_p / c_p, Taylor & Quinney
+//! 1934; [`TemperatureSource`]), so that shock and viscous heat do not soften the metal.
 
 mod elastic_plastic;
 mod johnson_cook;
 
 pub use elastic_plastic::ElasticPlastic;
-pub use johnson_cook::JohnsonCook;
+pub use johnson_cook::{JohnsonCook, TemperatureSource};
 
 use super::{Material, MaterialError};
 use serde::{Deserialize, Serialize};
@@ -87,9 +89,29 @@ pub struct StrengthParams {
     pub melt_temperature: Option<f64>,
     /// Specific heat [J/(kg K)] for T = T_room + e/c_p, if known.
     pub specific_heat: Option<f64>,
+    /// β of Taylor & Quinney (1934) when the temperature comes from the plastic work
+    /// (T = T_room + β W_p/c_p, `temperature = "plastic_work"`); `None`: from all the internal
+    /// energy (T = T_room + e/c_p).
+    pub taylor_quinney: Option<f64>,
 }
 
 impl StrengthParams {
+    /// The specific energy that is heat: β W_p with Taylor–Quinney heating, else e (J/kg).
+    #[inline]
+    pub fn thermal_energy(&self, e: f64, plastic_work: f64) -> f64 {
+        match self.taylor_quinney {
+            Some(beta) => beta * plastic_work,
+            None => e,
+        }
+    }
+
+    /// Temperature (K) T = T_room + (thermal energy)/c_p, when c_p is known.
+    #[inline]
+    pub fn temperature(&self, e: f64, plastic_work: f64) -> Option<f64> {
+        self.specific_heat
+            .map(|cp| ROOM_TEMPERATURE + self.thermal_energy(e, plastic_work).max(0.0) / cp)
+    }
+
     /// Homologous temperature T* = (T − T_room)/(T_melt − T_room), when both constants are known.
     #[inline]
     pub fn homologous_temperature(&self, e: f64) -> Option<f64> {
@@ -182,6 +204,7 @@ impl Strength {
                 law: YieldLaw::Elastic,
                 melt_temperature: None,
                 specific_heat: None,
+                taylor_quinney: None,
             }),
             Strength::ElasticPlastic(s) => s.resolve(m),
             Strength::JohnsonCook(s) => s.resolve(m),
@@ -207,6 +230,7 @@ mod tests {
             },
             melt_temperature: Some(1356.0),
             specific_heat: Some(385.0),
+            taylor_quinney: None,
         };
         let e = 385.0 * 200.0; // 200 K above room
         let t: f64 = 200.0 / (1356.0 - 293.0);
@@ -215,6 +239,17 @@ mod tests {
             (90e6 + 292e6 * 0.1f64.powf(0.31)) * (1.0 + 0.025 * 1e3f64.ln()) * (1.0 - t.powf(1.09));
         assert!((y - expect).abs() < 1e-6 * expect);
         assert_eq!(p.yield_stress(0.1, 1e3, 385.0 * 1100.0), 0.0);
+        // Taylor–Quinney heating: the same 200 K from β W_p, whatever e (shock and viscous
+        // heat) is.
+        let tq = StrengthParams {
+            taylor_quinney: Some(0.9),
+            ..p
+        };
+        let heat = tq.thermal_energy(1e9, 385.0 * 200.0 / 0.9);
+        assert!((tq.yield_stress(0.1, 1e3, heat) - expect).abs() < 1e-6 * expect);
+        let t_k = tq.temperature(1e9, 385.0 * 200.0 / 0.9).unwrap();
+        assert!((t_k - 493.0).abs() < 1e-9, "{t_k}");
+        assert!((p.temperature(385.0 * 200.0, 0.0).unwrap() - 493.0).abs() < 1e-9);
     }
 
     #[test]
@@ -227,6 +262,7 @@ mod tests {
             },
             melt_temperature: None,
             specific_heat: None,
+            taylor_quinney: None,
         };
         assert_eq!(p.yield_stress(0.5, 0.0, 1e9), 3.5);
     }

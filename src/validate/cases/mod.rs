@@ -14,6 +14,7 @@ mod sedov;
 mod sod;
 mod spall;
 mod taylor_bar;
+mod taylor_bar_jc;
 
 use super::{Case, Row};
 use crate::sim::Simulation;
@@ -70,6 +71,16 @@ pub fn all() -> Vec<Case> {
             name: "taylor_bar_2d",
             about: "2D plane-strain steel Taylor bar of PySPH's examples at 200 m/s: final length reported",
             run: taylor_bar::run_2d,
+        },
+        Case {
+            name: "taylor_bar_jc",
+            about: "3D copper Taylor bar at 227 m/s with Johnson-Cook softening, T* from e and from Taylor-Quinney plastic work: length, foot, peak T",
+            run: taylor_bar_jc::run_3d,
+        },
+        Case {
+            name: "taylor_bar_jc_2d",
+            about: "2D plane-strain copper Taylor bar with Johnson-Cook softening, T* from e and from Taylor-Quinney plastic work: length, foot, peak T",
+            run: taylor_bar_jc::run_2d,
         },
         Case {
             name: "magi_figure3",

@@ -27,7 +27,7 @@ pub const LENGTH_TOLERANCE: f64 = 0.03;
 /// Length and foot radius of the rod (body 0), whose axis is the last coordinate: the lattice
 /// extent (max − min) + Δx along the axis, and the largest distance from the axis of the
 /// particles within one spacing of the wall, + Δx/2 (in 2D the foot's half-width).
-fn rod_shape<const D: usize>(sim: &crate::sim::Simulation<D>, dx: f64) -> (f64, f64) {
+pub(super) fn rod_shape<const D: usize>(sim: &crate::sim::Simulation<D>, dx: f64) -> (f64, f64) {
     let p = &sim.particles;
     let axis = D - 1;
     let rod: Vec<usize> = (0..p.len()).filter(|&i| p.body[i] == 0).collect();
