@@ -103,6 +103,11 @@ pub fn all() -> Vec<Case> {
             run: magi::figure5,
         },
         Case {
+            name: "magi_figure5_ensemble",
+            about: "MAGI Figure 5's plug over 7 runs differing in where steps land, with and without damage: the fraction of runs with a plug (full level only)",
+            run: magi::figure5_ensemble,
+        },
+        Case {
             name: "magi_figure6",
             about: "MAGI Figure 6: water-filled Al tank at 7 km/s; shock at the rear wall, projectile deceleration",
             run: magi::figure6,

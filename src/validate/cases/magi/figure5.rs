@@ -27,10 +27,10 @@ use crate::sim::Simulation;
 use crate::sph::Vector;
 use crate::validate::{Level, Row, ValidateError};
 
-const DECK: &str = include_str!("../../../../decks/magi_figure5.toml");
-const FILE: &str = "decks/magi_figure5.toml";
-const DECK_DAMAGE: &str = include_str!("../../../../decks/magi_figure5_damage.toml");
-const FILE_DAMAGE: &str = "decks/magi_figure5_damage.toml";
+pub(super) const DECK: &str = include_str!("../../../../decks/magi_figure5.toml");
+pub(super) const FILE: &str = "decks/magi_figure5.toml";
+pub(super) const DECK_DAMAGE: &str = include_str!("../../../../decks/magi_figure5_damage.toml");
+pub(super) const FILE_DAMAGE: &str = "decks/magi_figure5_damage.toml";
 /// Least mass fraction of the aluminium plate torn off its largest piece.
 pub const AL_TORN_MIN: f64 = 0.05;
 /// Least mass of a plug, as a fraction of the thick plate.
@@ -134,7 +134,33 @@ fn run_deck(case: &str, file: &str, text: &str, level: Level) -> Result<Vec<Row>
         0.5,
         al_moving >= 0.5,
     ));
-    let plate = pieces(sim, &thick);
+    let (frac, speed) = plug(sim, &thick);
+    rows.push(run.row(
+        case,
+        res,
+        "thick_plate_plug_mass_frac",
+        frac,
+        PLUG_MIN_FRAC,
+        frac >= PLUG_MIN_FRAC,
+    ));
+    rows.push(run.row(
+        case,
+        res,
+        "thick_plate_plug_rel_speed_m_s",
+        speed,
+        MOTION_SPEED,
+        speed > MOTION_SPEED,
+    ));
+    Ok(rows)
+}
+
+/// The plug of the thick plate (the particles whose id is tagged): the mass fraction and the
+/// speed relative to the largest piece of the heaviest other piece of at least
+/// [`PLUG_MIN_FRAC`] moving faster than [`MOTION_SPEED`] relative to it; when there is none, a
+/// fraction of 0 and the speed of the fastest other piece of at least [`PLUG_MIN_FRAC`] (NaN
+/// when the plate is one piece).
+pub(super) fn plug(sim: &Simulation<2>, thick: &[bool]) -> (f64, f64) {
+    let plate = pieces(sim, thick);
     let m_plate: f64 = plate.iter().map(|f| f.mass).sum();
     // (mass fraction, speed relative to the largest piece) of every other piece of PLUG_MIN_FRAC
     // or more, heaviest first.
@@ -153,23 +179,7 @@ fn run_deck(case: &str, file: &str, text: &str, level: Level) -> Result<Vec<Row>
     let speed = plug
         .or_else(|| others.iter().max_by(|a, b| a.1.total_cmp(&b.1)))
         .map_or(f64::NAN, |&(_, v)| v);
-    rows.push(run.row(
-        case,
-        res,
-        "thick_plate_plug_mass_frac",
-        frac,
-        PLUG_MIN_FRAC,
-        frac >= PLUG_MIN_FRAC,
-    ));
-    rows.push(run.row(
-        case,
-        res,
-        "thick_plate_plug_rel_speed_m_s",
-        speed,
-        MOTION_SPEED,
-        speed > MOTION_SPEED,
-    ));
-    Ok(rows)
+    (frac, speed)
 }
 
 /// A friends-of-friends piece of a tagged particle group.

@@ -18,11 +18,13 @@
 mod figure3;
 mod figure4;
 mod figure5;
+mod figure5_ensemble;
 mod figure6;
 
 pub use figure3::{run as figure3, run_h13 as figure3_h13};
 pub use figure4::run as figure4;
 pub use figure5::run as figure5;
+pub use figure5_ensemble::run as figure5_ensemble;
 pub use figure6::run as figure6;
 
 use crate::deck::{self, Scene};
