@@ -17,6 +17,8 @@ fn reduced_verification_run_passes() {
         "taylor_bar_2d",
         "handover_two_plates",
         "handover_figure4",
+        "microsat_low_velocity",
+        "microsat_hypervelocity",
     ] {
         assert!(rows.iter().any(|r| r.case == case), "{case} missing");
     }
