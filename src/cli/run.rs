@@ -70,6 +70,8 @@ fn stopped_dir(e: &crate::driver::RunError, out: Option<&std::path::Path>) -> Op
         crate::driver::RunError::Interrupted { checkpoint, .. } => std::path::Path::new(checkpoint)
             .parent()
             .map(|d| d.to_path_buf()),
+        // The folder belongs to the run that holds its lock: its page is that run's to write.
+        crate::driver::RunError::Io(crate::io::IoError::Locked { .. }) => None,
         _ => out.map(|d| d.to_path_buf()),
     }
 }

@@ -9,6 +9,7 @@ mod fuzz;
 mod fuzz_urdf;
 mod handover;
 mod hdf5_readback;
+mod lock;
 mod memory;
 mod microsat;
 mod neighbors;

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn scratch(name: &str) -> PathBuf {
+pub(crate) fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("breakup-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
@@ -16,7 +16,7 @@ fn scratch(name: &str) -> PathBuf {
 
 /// `decks/impact_2d.toml` at a coarser spacing, with elastic–plastic aluminium and Grady–Kipp
 /// damage (seeded Weibull flaws, which the checkpoint must carry).
-fn solid_deck(dir: &Path, end: &str, interval: &str) -> PathBuf {
+pub(crate) fn solid_deck(dir: &Path, end: &str, interval: &str) -> PathBuf {
     let text = std::fs::read_to_string("decks/impact_2d.toml").unwrap();
     let mut v = breakup::deck::parse_value(Path::new("impact_2d.toml"), &text).unwrap();
     for b in 0..2 {
@@ -176,7 +176,7 @@ fn a_checkpoint_of_another_deck_or_format_is_refused() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-fn wait_for(path: &Path, limit: Duration) -> bool {
+pub(crate) fn wait_for(path: &Path, limit: Duration) -> bool {
     let t = Instant::now();
     while t.elapsed() < limit {
         if path.exists() {
