@@ -31,6 +31,8 @@ pub mod satellite;
 pub mod satellite_check;
 pub mod satellite_error;
 pub mod shape_inertia;
+pub mod urdf_structure;
+pub mod xml_check;
 
 pub use body_desc::{
     BodyDesc, BodyId, BodyKind, ColliderDesc, Gyroscopic, JointBreak, JointDesc, JointId,

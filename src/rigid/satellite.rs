@@ -178,7 +178,10 @@ pub fn load_str(
 ) -> Result<Satellite, SatelliteError> {
     let robot = urdf_rs::read_from_string(text).map_err(|e| SatelliteError::Parse {
         file: file.into(),
-        why: match super::satellite_check::locate_parse_error(text) {
+        why: match super::satellite_check::locate_parse_error(text)
+            .or_else(|| super::xml_check::locate_xml_error(text))
+            .or_else(|| super::xml_check::locate_urdf_structure_error(text))
+        {
             Some(at) => format!("{at}: {e}"),
             None => e.to_string(),
         },

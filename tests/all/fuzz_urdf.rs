@@ -1,8 +1,8 @@
 //! Seeded fuzzing of the URDF loader: the shipped satellites, mutated (attribute values made
 //! non-finite, huge, negative, too short or too long, elements removed or repeated, bytes
 //! changed), are loaded into a rigid world in-process. No mutant may panic; a refused one must
-//! name its file and a link, joint, attribute or line (XML that is not well formed is counted
-//! apart when the XML reader's message gives no place); an accepted one is stepped. The default
+//! name its file and a link, joint, attribute or line (a parse error that no locator places is
+//! counted apart); an accepted one is stepped. The default
 //! run is a few hundred mutants; `urdf_mutants_full` (ignored) runs thousands.
 use crate::fuzz::{damage_text, Rng};
 use std::collections::BTreeMap;
@@ -159,16 +159,20 @@ fn evaluate_urdf(path: &Path) -> Result<&'static str, String> {
         Err(e) => {
             let msg = e.to_string();
             let file = path.file_name().unwrap().to_string_lossy();
-            let located = ["link `", "joint `", "attribute `", "line "]
+            // "Line: " is xml-rs's own place ("Parse error; Line: 87, Column: 5").
+            let located = ["link `", "joint `", "attribute `", "line ", "Line: "]
                 .iter()
                 .any(|w| msg.contains(w));
             let parse = matches!(e, breakup::rigid::SatelliteError::Parse { .. });
             match (msg.contains(file.as_ref()), located, parse) {
                 (true, true, _) => Ok(urdf_class(&e)),
                 (false, _, _) => Err(format!("error names no file: {msg}")),
-                // XML that is not well formed ("Elements not properly nested"): the XML
-                // reader's message says what, not always where. Counted apart (a known gap).
-                (true, false, true) => Ok("ParseUnlocated"),
+                // A parse error that neither the parser's message nor the locators
+                // (`rigid::xml_check`, `rigid::urdf_structure`) place: counted apart.
+                (true, false, true) => {
+                    println!("unlocated: {}", msg.chars().take(240).collect::<String>());
+                    Ok("ParseUnlocated")
+                }
                 (true, false, false) => Err(format!(
                     "error names no link, joint, attribute or line: {msg}"
                 )),
