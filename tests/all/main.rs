@@ -5,6 +5,7 @@ mod compatible;
 mod conservation;
 mod debris;
 mod decks;
+mod defaults;
 mod fuzz;
 mod fuzz_urdf;
 mod handover;
