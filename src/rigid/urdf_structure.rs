@@ -165,17 +165,6 @@ mod tests {
     use crate::rigid::xml_check::locate_urdf_structure_error as at;
 
     #[test]
-    fn the_shipped_satellites_pass() {
-        for p in [
-            "satellites/generic_satellite.urdf",
-            "satellites/microsat.urdf",
-        ] {
-            let text = std::fs::read_to_string(p).unwrap();
-            assert_eq!(at(&text), None, "{p}");
-        }
-    }
-
-    #[test]
     fn each_break_of_the_structure_is_named_with_its_line() {
         let link = |inner: &str| {
             format!("<robot name=\"r\">\n<link name=\"a\">\n{inner}\n</link>\n</robot>")

@@ -44,6 +44,9 @@ struct Walker<'a> {
     elements: Vec<Element<'a>>,
     /// Whether the root element has been closed.
     root_done: bool,
+    /// The last byte whose line was asked and that line: the walk asks in increasing order,
+    /// so each newline is counted once.
+    line_mark: std::cell::Cell<(usize, usize)>,
 }
 
 /// Characters XML 1.0 allows (section 2.2): tab, newline, carriage return, and from U+0020 on,
@@ -65,12 +68,20 @@ impl<'a> Walker<'a> {
             open_ids: Vec::new(),
             elements: Vec::new(),
             root_done: false,
+            line_mark: std::cell::Cell::new((0, 1)),
         }
     }
 
     /// 1-based line of byte `at`.
     fn line(&self, at: usize) -> usize {
-        1 + self.text[..at].bytes().filter(|&b| b == b'\n').count()
+        let newlines = |a: usize, b: usize| self.text[a..b].bytes().filter(|&c| c == b'\n').count();
+        let (mark, line) = self.line_mark.get();
+        let line = match at >= mark {
+            true => line + newlines(mark, at),
+            false => 1 + newlines(0, at),
+        };
+        self.line_mark.set((at, line));
+        line
     }
 
     fn fail<T>(&self, at: usize, what: String) -> Result<T, String> {
@@ -362,6 +373,7 @@ mod tests {
     use super::locate_xml_error as at;
 
     #[test]
+    /// The shipped satellites pass both walks (well-formedness and URDF structure).
     fn well_formed_urdf_passes() {
         let ok = "<?xml version=\"1.0\"?>\n<!-- c -->\n<robot name='r'>\n  <link name=\"a\"/>\n  \
                   <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/></joint>\n</robot>\n";
@@ -372,6 +384,7 @@ mod tests {
         ] {
             let text = std::fs::read_to_string(p).unwrap();
             assert_eq!(at(&text), None, "{p}");
+            assert_eq!(super::locate_urdf_structure_error(&text), None, "{p}");
         }
     }
 
