@@ -10,11 +10,13 @@ use super::DeckError;
 use crate::geometry::{self, Lattice, Region};
 
 mod check_body;
+mod checks;
+mod materials;
 pub mod memory;
 mod output;
 mod satellite;
 mod settings;
-use crate::material::{Material, MaterialLibrary};
+use crate::material::Material;
 use crate::sim::SphOptions;
 use crate::sph::equations::ForceOptions;
 use crate::sph::particles::NewParticle;
@@ -22,6 +24,7 @@ use crate::sph::solid::SolidOptions;
 use crate::sph::timestep::TimestepOptions;
 use crate::sph::{Particles, Vector};
 use check_body::check_body;
+use materials::MaterialTable;
 use output::output_times;
 pub use satellite::SatelliteScene;
 pub use settings::{CHECKPOINT_WALL_S, FRAME_FIELD};
@@ -81,179 +84,18 @@ fn err(
 
 /// Checks a parsed deck and resolves its materials.
 pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
-    let sim = &deck.simulation;
-    let require = |ok: bool, key: &str, expected: &str, found: f64| {
-        if ok {
-            Ok(())
-        } else {
-            Err(err(file, key, expected, found))
-        }
-    };
-    if !(1..=3).contains(&sim.dimension) {
-        return Err(err(
-            file,
-            "simulation.dimension",
-            "1, 2 or 3",
-            sim.dimension,
-        ));
-    }
-    require(
-        sim.end_time > 0.0,
-        "simulation.end_time",
-        "a positive time",
-        sim.end_time,
-    )?;
-    require(
-        sim.cfl > 0.0 && sim.cfl <= 1.0,
-        "simulation.cfl",
-        "a number in (0, 1]",
-        sim.cfl,
-    )?;
-    require(
-        sim.acceleration_factor > 0.0 && sim.acceleration_factor <= 1.0,
-        "simulation.acceleration_factor",
-        "a number in (0, 1]",
-        sim.acceleration_factor,
-    )?;
-    require(
-        sim.viscosity_dt_coefficient > 0.0 && sim.viscosity_dt_coefficient <= 10.0,
-        "simulation.viscosity_dt_coefficient",
-        "a number in (0, 10]",
-        sim.viscosity_dt_coefficient,
-    )?;
-    require(
-        sim.max_dt_growth >= 1.0,
-        "simulation.max_dt_growth",
-        "a number ≥ 1",
-        sim.max_dt_growth,
-    )?;
-    let sph = &deck.sph;
-    if let Some(h) = sph.h {
-        if !(h > 0.0) {
-            return Err(err(file, "sph.h", "a positive length", h));
-        }
-    }
-    if !(sph.h_over_dx > 0.5 && sph.h_over_dx <= 4.0) {
-        return Err(err(
-            file,
-            "sph.h_over_dx",
-            "a ratio in (0.5, 4]",
-            sph.h_over_dx,
-        ));
-    }
-    let v = &sph.viscosity;
-    if !(v.alpha >= 0.0 && v.beta >= 0.0 && v.eta2 > 0.0) {
-        return Err(err(
-            file,
-            "sph.viscosity",
-            "alpha ≥ 0, beta ≥ 0, eta2 > 0",
-            format!("alpha = {}, beta = {}, eta2 = {}", v.alpha, v.beta, v.eta2),
-        ));
-    }
-    if let Some(td) = &v.time_dependent {
-        if !(td.alpha_min >= 0.0 && td.alpha_min <= v.alpha) {
-            return Err(err(
-                file,
-                "sph.viscosity.time_dependent.alpha_min",
-                "a number in [0, sph.viscosity.alpha]",
-                td.alpha_min,
-            ));
-        }
-        if !(td.decay > 0.0 && td.decay.is_finite()) {
-            return Err(err(
-                file,
-                "sph.viscosity.time_dependent.decay",
-                "a number > 0",
-                td.decay,
-            ));
-        }
-    }
-    if let Some(k) = &sph.conductivity {
-        if !(k.alpha >= 0.0 && k.alpha.is_finite()) {
-            return Err(err(file, "sph.conductivity.alpha", "a number ≥ 0", k.alpha));
-        }
-    }
+    let (sim, sph) = (&deck.simulation, &deck.sph);
+    checks::check_simulation(file, sim)?;
+    checks::check_sph(file, sph)?;
     if deck.bodies.is_empty() {
         return Err(err(file, "bodies", "at least one [[bodies]] entry", "none"));
     }
-
-    // Materials: deck entries first (in key order), then library names used directly by bodies.
-    let library = MaterialLibrary::builtin().map_err(|e| DeckError::Invalid {
-        file: file.to_path_buf(),
-        key: "materials".into(),
-        message: format!("the built-in material library is broken: {e}"),
-    })?;
-    let known = || library.names().collect::<Vec<_>>().join(", ");
-    let mut materials = Vec::new();
-    let mut material_names = Vec::new();
-    for (name, table) in &deck.materials {
-        let key = format!("materials.{name}");
-        let base = match table.get("base") {
-            Some(toml::Value::String(b)) => b.clone(),
-            Some(other) => {
-                return Err(err(
-                    file,
-                    format!("{key}.base"),
-                    "a library material name",
-                    other,
-                ))
-            }
-            None => {
-                return Err(err(
-                    file,
-                    format!("{key}.base"),
-                    &format!("the library material to start from (one of: {})", known()),
-                    "nothing",
-                ))
-            }
-        };
-        let lib = library.get(&base).ok_or_else(|| {
-            err(
-                file,
-                format!("{key}.base"),
-                &format!("one of: {}", known()),
-                format!("{base:?}"),
-            )
-        })?;
-        let mut overrides = table.clone();
-        overrides.remove("base");
-        let mut m = lib
-            .with_overrides(&overrides)
-            .map_err(|e| DeckError::Invalid {
-                file: file.to_path_buf(),
-                key: key.clone(),
-                message: e.to_string(),
-            })?;
-        m.name = name.clone();
-        materials.push(m);
-        material_names.push(name.clone());
-    }
-    let mut index_of = |name: &str, key: String| -> Result<u32, DeckError> {
-        if let Some(k) = material_names.iter().position(|n| n == name) {
-            return Ok(k as u32);
-        }
-        match library.get(name) {
-            Some(m) => {
-                materials.push(m.clone());
-                material_names.push(name.to_string());
-                Ok((materials.len() - 1) as u32)
-            }
-            None => Err(err(
-                file,
-                key,
-                &format!(
-                    "a [materials] key or a library material (one of: {})",
-                    known()
-                ),
-                format!("{name:?}"),
-            )),
-        }
-    };
+    let mut table = MaterialTable::new(file, &deck.materials)?;
     let mut body_materials = Vec::new();
     for (b, body) in deck.bodies.iter().enumerate() {
-        let mat = index_of(&body.material, format!("bodies[{b}].material"))?;
+        let mat = table.index_of(&body.material, format!("bodies[{b}].material"))?;
         let fill = match &body.fill {
-            Some(f) => Some(index_of(f, format!("bodies[{b}].fill"))?),
+            Some(f) => Some(table.index_of(f, format!("bodies[{b}].fill"))?),
             None => None,
         };
         body_materials.push((mat, fill));
@@ -262,12 +104,12 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
     let satellite = match &deck.satellite {
         Some(s) => {
             let h_of = |dx: f64| sph.h.unwrap_or(sph.h_over_dx * dx);
-            let (dim, bodies) = (sim.dimension, &deck.bodies);
+            let mut index_of = |name: &str, key: String| table.index_of(name, key);
             Some(satellite::check_satellite(
                 file,
                 s,
-                dim,
-                bodies,
+                sim.dimension,
+                &deck.bodies,
                 &h_of,
                 &mut index_of,
             )?)
@@ -286,75 +128,10 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
             "none",
         ));
     }
-    for (k, m) in materials.iter().enumerate() {
-        if let Some(st) = &m.strength {
-            st.resolve(m).map_err(|e| DeckError::Invalid {
-                file: file.to_path_buf(),
-                key: format!("materials.{}.strength", material_names[k]),
-                message: e.to_string(),
-            })?;
-        }
-        if let Some(d) = &m.damage {
-            d.resolve(m).map_err(|e| DeckError::Invalid {
-                file: file.to_path_buf(),
-                key: format!("materials.{}.damage", material_names[k]),
-                message: e.to_string(),
-            })?;
-        }
-    }
-    if let Some(a) = &sph.artificial_stress {
-        if !(a.epsilon > 0.0 && a.epsilon < 1.0 && a.n > 0.0) {
-            return Err(err(
-                file,
-                "sph.artificial_stress",
-                "0 < epsilon < 1 and n > 0",
-                format!("epsilon = {}, n = {}", a.epsilon, a.n),
-            ));
-        }
-    }
-    for (s, source) in deck.sources.iter().enumerate() {
-        let Source::PointEnergy {
-            position,
-            energy,
-            radius,
-        } = source;
-        if position.len() != sim.dimension {
-            return Err(err(
-                file,
-                format!("sources[{s}].position"),
-                &format!("{} coordinates", sim.dimension),
-                position.len(),
-            ));
-        }
-        if !(*energy >= 0.0) {
-            return Err(err(
-                file,
-                format!("sources[{s}].energy"),
-                "a non-negative energy",
-                energy,
-            ));
-        }
-        if let Some(r) = radius {
-            if !(*r > 0.0) {
-                return Err(err(
-                    file,
-                    format!("sources[{s}].radius"),
-                    "a positive length",
-                    r,
-                ));
-            }
-        }
-    }
-    if sph.compatible_energy {
-        if let Some(m) = materials.iter().find(|m| m.strength.is_some()) {
-            return Err(err(
-                file,
-                "sph.compatible_energy",
-                "false in a scene with strength (compatible energy is built for fluids only)",
-                format!("true, with material {:?} that has strength", m.name),
-            ));
-        }
-    }
+    table.resolve_models()?;
+    checks::check_artificial_stress(file, sph)?;
+    checks::check_sources(file, &deck.sources, sim.dimension)?;
+    checks::check_compatible_energy(file, sph, &table.materials)?;
     let walls = super::walls::check(file, &deck.walls, sim.dimension, sph)?;
     let output_times = output_times(file, &deck.output, sim)?;
     super::validate::check_deck(file, &deck)?;
@@ -367,8 +144,8 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
         file: file.to_path_buf(),
         name,
         deck,
-        materials,
-        material_names,
+        materials: table.materials,
+        material_names: table.names,
         body_materials,
         output_times,
         satellite,

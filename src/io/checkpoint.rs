@@ -223,27 +223,12 @@ pub fn read_checkpoint<const D: usize>(path: &Path) -> Result<Checkpoint<D>, IoE
         .next()
         .ok_or_else(|| bad(path, "no state group: not a breakup checkpoint"))?;
     let (group_time, group_step) = (frame.time, frame.step);
-    let get = |name: &str| {
-        frame.field(name).ok_or_else(|| {
-            bad(
-                path,
-                format!("no dataset `{name}`: not a breakup checkpoint"),
-            )
-        })
+    let mut r = Reader::<D> {
+        path,
+        frame: &frame,
+        n: 0,
     };
-    let u64s = |name: &str| match get(name)? {
-        FieldData::U64(v) => Ok(v.clone()),
-        _ => Err(bad(path, format!("`{name}` is not u64"))),
-    };
-    let u32s = |name: &str| match get(name)? {
-        FieldData::U32(v) => Ok(v.clone()),
-        _ => Err(bad(path, format!("`{name}` is not u32"))),
-    };
-    let f64s = |name: &str| match get(name)? {
-        FieldData::F64 { data, .. } => Ok(data.clone()),
-        _ => Err(bad(path, format!("`{name}` is not f64"))),
-    };
-    let state_u = u64s("state_u64")?;
+    let state_u = r.u64s("state_u64")?;
     if state_u.len() != 6 {
         return Err(bad(path, "`state_u64` has the wrong length"));
     }
@@ -256,170 +241,15 @@ pub fn read_checkpoint<const D: usize>(path: &Path) -> Result<Checkpoint<D>, IoE
             ),
         ));
     }
-    let ids = u64s("id")?;
-    let n = ids.len();
-    let vecs = |name: &str| -> Result<Vec<Vector<D>>, IoError> {
-        let d = f64s(name)?;
-        if d.len() != n * D {
-            return Err(bad(path, format!("`{name}` has the wrong size")));
-        }
-        Ok(d.chunks(D).map(Vector::<D>::from_column_slice).collect())
-    };
-    let mats = |name: &str| -> Result<Vec<Matrix<D>>, IoError> {
-        let d = f64s(name)?;
-        if d.len() != n * D * D {
-            return Err(bad(path, format!("`{name}` has the wrong size")));
-        }
-        Ok(d.chunks(D * D)
-            .map(Matrix::<D>::from_column_slice)
-            .collect())
-    };
-    let sc = |name: &str| -> Result<Vec<f64>, IoError> {
-        let d = f64s(name)?;
-        if d.len() != n {
-            return Err(bad(path, format!("`{name}` has the wrong size")));
-        }
-        Ok(d)
-    };
-    let stress = if frame.field("s").is_some() {
-        Some(StressFields {
-            s: mats("s")?,
-            dsdt: mats("dsdt")?,
-            s_half: vec![Matrix::<D>::zeros(); n],
-            eps_p: sc("eps_p")?,
-            eps_dot: sc("eps_dot")?,
-            grad_v: mats("grad_v")?,
-            spacing: sc("spacing")?,
-            damage: sc("damage")?,
-            // Checkpoints written before W_p existed have none: zeros.
-            plastic_work: if frame.field("plastic_work").is_some() {
-                sc("plastic_work")?
-            } else {
-                vec![0.0; n]
-            },
-            flaws: if frame.field("flaw_count").is_some() {
-                Some(FlawSet {
-                    count: {
-                        let c = u32s("flaw_count")?;
-                        if c.len() != n {
-                            return Err(bad(path, "`flaw_count` has the wrong size"));
-                        }
-                        c
-                    },
-                    eps_min: sc("flaw_eps_min")?,
-                    eps_max: sc("flaw_eps_max")?,
-                })
-            } else {
-                None
-            },
-        })
-    } else {
-        None
-    };
-    let particles = Particles {
-        id: ids,
-        material: u32s("material")?,
-        body: u32s("body")?,
-        fixed: {
-            let f = u32s("fixed")?;
-            if let Some(i) = f.iter().position(|&b| b > 1) {
-                return Err(bad(
-                    path,
-                    format!("`fixed` entry {i} = {}: expected 0 or 1", f[i]),
-                ));
-            }
-            f.into_iter().map(|b| b != 0).collect()
-        },
-        x: vecs("x")?,
-        v: vecs("v")?,
-        m: sc("m")?,
-        rho: sc("rho")?,
-        e: sc("e")?,
-        h: sc("h")?,
-        p: sc("p")?,
-        c: sc("c")?,
-        dvdt: vecs("dvdt")?,
-        dedt: sc("dedt")?,
-        drhodt: sc("drhodt")?,
-        dhdt: sc("dhdt")?,
-        mu_max: sc("mu_max")?,
-        vrel_max: sc("vrel_max")?,
-        stress,
-    };
-    if particles.material.len() != n || particles.body.len() != n || particles.fixed.len() != n {
-        return Err(bad(path, "particle fields of different lengths"));
-    }
-    let sf = f64s("state_f64")?;
-    if sf.len() != 5 {
-        return Err(bad(path, "`state_f64` has the wrong length"));
-    }
-    let counts = u64s("dt_counts")?;
-    if counts.len() != Criterion::ALL.len() {
-        return Err(bad(
-            path,
-            format!(
-                "`dt_counts` has {} entries, expected one per criterion ({})",
-                counts.len(),
-                Criterion::ALL.len()
-            ),
-        ));
-    }
-    let dt_counts = Criterion::ALL
-        .iter()
-        .zip(counts)
-        .filter(|(_, k)| *k > 0)
-        .map(|(c, k)| (*c, k))
+    let ids = r.u64s("id")?;
+    r.n = ids.len();
+    let particles = r.particles(ids)?;
+    let state = r.state(&state_u)?;
+    let bytes: Vec<u8> = r
+        .u32s("driver_json")?
+        .into_iter()
+        .map(|b| b as u8)
         .collect();
-    let criterion = *Criterion::ALL
-        .get(state_u[5] as usize)
-        .ok_or_else(|| bad(path, "unknown time-step criterion"))?;
-    let state = SimState {
-        time: sf[0],
-        step: state_u[2],
-        last_dt: sf[1],
-        first_dt: sf[2],
-        boundary_work: sf[3],
-        next_vote: DtVote {
-            dt: sf[4],
-            criterion,
-            particle: state_u[3],
-            material: state_u[4] as u32,
-        },
-        dt_counts,
-        eta: if frame.field("eta").is_some() {
-            f64s("eta")?
-        } else {
-            Vec::new()
-        },
-        alpha: if frame.field("visc_alpha").is_some() {
-            f64s("visc_alpha")?
-        } else {
-            Vec::new()
-        },
-        kick_rates: crate::sph::compatible::KickRates {
-            e0: if frame.field("compat_e0").is_some() {
-                f64s("compat_e0")?
-            } else {
-                Vec::new()
-            },
-            e1: if frame.field("compat_e1").is_some() {
-                f64s("compat_e1")?
-            } else {
-                Vec::new()
-            },
-        },
-        verlet_x0: if frame.field("verlet_x0").is_some() {
-            f64s("verlet_x0")?
-        } else {
-            Vec::new()
-        },
-        verlet_h0: if frame.field("verlet_h0").is_some() {
-            f64s("verlet_h0")?
-        } else {
-            Vec::new()
-        },
-    };
-    let bytes: Vec<u8> = u32s("driver_json")?.into_iter().map(|b| b as u8).collect();
     let driver_json =
         String::from_utf8(bytes).map_err(|_| bad(path, "driver state is not UTF-8"))?;
     let rigid = match frame.field("rigid_world") {
@@ -436,6 +266,212 @@ pub fn read_checkpoint<const D: usize>(path: &Path) -> Result<Checkpoint<D>, IoE
     };
     super::checkpoint_check::check(path, &ck, group_time, group_step)?;
     Ok(ck)
+}
+
+/// The datasets of a checkpoint's state group, read by name and type, each sized against
+/// the `n` particles (an error names the file and the dataset).
+struct Reader<'a, const D: usize> {
+    path: &'a Path,
+    frame: &'a Frame,
+    n: usize,
+}
+
+impl<const D: usize> Reader<'_, D> {
+    fn get(&self, name: &str) -> Result<&FieldData, IoError> {
+        self.frame.field(name).ok_or_else(|| {
+            bad(
+                self.path,
+                format!("no dataset `{name}`: not a breakup checkpoint"),
+            )
+        })
+    }
+
+    fn has(&self, name: &str) -> bool {
+        self.frame.field(name).is_some()
+    }
+
+    fn u64s(&self, name: &str) -> Result<Vec<u64>, IoError> {
+        match self.get(name)? {
+            FieldData::U64(v) => Ok(v.clone()),
+            _ => Err(bad(self.path, format!("`{name}` is not u64"))),
+        }
+    }
+
+    fn u32s(&self, name: &str) -> Result<Vec<u32>, IoError> {
+        match self.get(name)? {
+            FieldData::U32(v) => Ok(v.clone()),
+            _ => Err(bad(self.path, format!("`{name}` is not u32"))),
+        }
+    }
+
+    fn f64s(&self, name: &str) -> Result<Vec<f64>, IoError> {
+        match self.get(name)? {
+            FieldData::F64 { data, .. } => Ok(data.clone()),
+            _ => Err(bad(self.path, format!("`{name}` is not f64"))),
+        }
+    }
+
+    /// An f64 dataset of any length that older checkpoints may lack (then empty).
+    fn f64s_or_empty(&self, name: &str) -> Result<Vec<f64>, IoError> {
+        if self.has(name) {
+            self.f64s(name)
+        } else {
+            Ok(Vec::new())
+        }
+    }
+
+    /// `len` values of `name`, else an error naming it.
+    fn sized<T>(&self, name: &str, v: Vec<T>, len: usize) -> Result<Vec<T>, IoError> {
+        if v.len() == len {
+            Ok(v)
+        } else {
+            Err(bad(self.path, format!("`{name}` has the wrong size")))
+        }
+    }
+
+    /// One f64 per particle.
+    fn sc(&self, name: &str) -> Result<Vec<f64>, IoError> {
+        self.sized(name, self.f64s(name)?, self.n)
+    }
+
+    /// One D-vector per particle.
+    fn vecs(&self, name: &str) -> Result<Vec<Vector<D>>, IoError> {
+        let d = self.sized(name, self.f64s(name)?, self.n * D)?;
+        Ok(d.chunks(D).map(Vector::<D>::from_column_slice).collect())
+    }
+
+    /// One D×D matrix per particle (column-major).
+    fn mats(&self, name: &str) -> Result<Vec<Matrix<D>>, IoError> {
+        let d = self.sized(name, self.f64s(name)?, self.n * D * D)?;
+        Ok(d.chunks(D * D)
+            .map(Matrix::<D>::from_column_slice)
+            .collect())
+    }
+
+    /// The strength fields, present when the run has strength.
+    fn stress(&self) -> Result<Option<StressFields<D>>, IoError> {
+        if !self.has("s") {
+            return Ok(None);
+        }
+        let n = self.n;
+        Ok(Some(StressFields {
+            s: self.mats("s")?,
+            dsdt: self.mats("dsdt")?,
+            s_half: vec![Matrix::<D>::zeros(); n],
+            eps_p: self.sc("eps_p")?,
+            eps_dot: self.sc("eps_dot")?,
+            grad_v: self.mats("grad_v")?,
+            spacing: self.sc("spacing")?,
+            damage: self.sc("damage")?,
+            // Checkpoints written before W_p existed have none: zeros.
+            plastic_work: if self.has("plastic_work") {
+                self.sc("plastic_work")?
+            } else {
+                vec![0.0; n]
+            },
+            flaws: if self.has("flaw_count") {
+                Some(FlawSet {
+                    count: self.sized("flaw_count", self.u32s("flaw_count")?, n)?,
+                    eps_min: self.sc("flaw_eps_min")?,
+                    eps_max: self.sc("flaw_eps_max")?,
+                })
+            } else {
+                None
+            },
+        }))
+    }
+
+    /// The particles, their ids read already.
+    fn particles(&self, ids: Vec<u64>) -> Result<Particles<D>, IoError> {
+        let stress = self.stress()?;
+        let (material, body) = (self.u32s("material")?, self.u32s("body")?);
+        let fixed = self.u32s("fixed")?;
+        if let Some(i) = fixed.iter().position(|&b| b > 1) {
+            return Err(bad(
+                self.path,
+                format!("`fixed` entry {i} = {}: expected 0 or 1", fixed[i]),
+            ));
+        }
+        let particles = Particles {
+            id: ids,
+            material,
+            body,
+            fixed: fixed.into_iter().map(|b| b != 0).collect(),
+            x: self.vecs("x")?,
+            v: self.vecs("v")?,
+            m: self.sc("m")?,
+            rho: self.sc("rho")?,
+            e: self.sc("e")?,
+            h: self.sc("h")?,
+            p: self.sc("p")?,
+            c: self.sc("c")?,
+            dvdt: self.vecs("dvdt")?,
+            dedt: self.sc("dedt")?,
+            drhodt: self.sc("drhodt")?,
+            dhdt: self.sc("dhdt")?,
+            mu_max: self.sc("mu_max")?,
+            vrel_max: self.sc("vrel_max")?,
+            stress,
+        };
+        let n = self.n;
+        if particles.material.len() != n || particles.body.len() != n || particles.fixed.len() != n
+        {
+            return Err(bad(self.path, "particle fields of different lengths"));
+        }
+        Ok(particles)
+    }
+
+    /// The solver state: clock, step, last vote, limiter counts and the optional per-particle
+    /// integrator fields (η, α, compatible-energy rates, Verlet reference positions).
+    fn state(&self, state_u: &[u64]) -> Result<SimState, IoError> {
+        let path = self.path;
+        let sf = self.f64s("state_f64")?;
+        if sf.len() != 5 {
+            return Err(bad(path, "`state_f64` has the wrong length"));
+        }
+        let counts = self.u64s("dt_counts")?;
+        if counts.len() != Criterion::ALL.len() {
+            return Err(bad(
+                path,
+                format!(
+                    "`dt_counts` has {} entries, expected one per criterion ({})",
+                    counts.len(),
+                    Criterion::ALL.len()
+                ),
+            ));
+        }
+        let dt_counts = Criterion::ALL
+            .iter()
+            .zip(counts)
+            .filter(|(_, k)| *k > 0)
+            .map(|(c, k)| (*c, k))
+            .collect();
+        let criterion = *Criterion::ALL
+            .get(state_u[5] as usize)
+            .ok_or_else(|| bad(path, "unknown time-step criterion"))?;
+        Ok(SimState {
+            time: sf[0],
+            step: state_u[2],
+            last_dt: sf[1],
+            first_dt: sf[2],
+            boundary_work: sf[3],
+            next_vote: DtVote {
+                dt: sf[4],
+                criterion,
+                particle: state_u[3],
+                material: state_u[4] as u32,
+            },
+            dt_counts,
+            eta: self.f64s_or_empty("eta")?,
+            alpha: self.f64s_or_empty("visc_alpha")?,
+            kick_rates: crate::sph::compatible::KickRates {
+                e0: self.f64s_or_empty("compat_e0")?,
+                e1: self.f64s_or_empty("compat_e1")?,
+            },
+            verlet_x0: self.f64s_or_empty("verlet_x0")?,
+            verlet_h0: self.f64s_or_empty("verlet_h0")?,
+        })
+    }
 }
 
 #[cfg(test)]

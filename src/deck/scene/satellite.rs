@@ -48,26 +48,15 @@ fn vec3(file: &Path, key: &str, v: &Option<Vec<f64>>) -> Result<Vector3<f64>, De
     }
 }
 
-/// Checks `[satellite]`; `index_of` resolves a material name (deck key or library) to its
-/// scene index, adding library materials as needed.
-pub(super) fn check_satellite(
+/// The satellite's options: its sidecar (`satellite.options`, else `<urdf>.toml` beside the
+/// URDF when it exists), with the deck's link overrides, joint thresholds and response time
+/// laid over it.
+fn satellite_options(
     file: &Path,
     s: &SatelliteSection,
-    dim: usize,
-    bodies: &[Body],
-    h_of: &dyn Fn(f64) -> f64,
-    index_of: &mut dyn FnMut(&str, String) -> Result<u32, DeckError>,
-) -> Result<SatelliteScene, DeckError> {
-    if dim != 3 {
-        return Err(err(
-            file,
-            "satellite",
-            "a 3D deck (simulation.dimension = 3)",
-            format!("dimension {dim}"),
-        ));
-    }
-    let base = file.parent().unwrap_or(Path::new("."));
-    let urdf = base.join(&s.urdf);
+    base: &Path,
+    urdf: &Path,
+) -> Result<SatelliteOptions, DeckError> {
     let sidecar = match &s.options {
         Some(o) => Some(base.join(o)),
         None => Some(urdf.with_extension("toml")).filter(|p| p.is_file()),
@@ -108,16 +97,26 @@ pub(super) fn check_satellite(
         options.joint_response_time = Some(tau);
         options.joint_response_times.clear();
     }
+    Ok(options)
+}
+
+/// The satellite's pose and initial motion (`satellite.position`, `.orientation` as roll,
+/// pitch and yaw, `.velocity`, `.angular_velocity`).
+fn placement(file: &Path, s: &SatelliteSection) -> Result<Placement, DeckError> {
     let position = vec3(file, "satellite.position", &s.position)?;
     let rpy = vec3(file, "satellite.orientation", &s.orientation)?;
-    let placement = Placement {
+    Ok(Placement {
         pose: Isometry3::from_parts(
             Translation3::from(position),
             UnitQuaternion::from_euler_angles(rpy.x, rpy.y, rpy.z),
         ),
         linvel: vec3(file, "satellite.velocity", &s.velocity)?,
         angvel: vec3(file, "satellite.angular_velocity", &s.angular_velocity)?,
-    };
+    })
+}
+
+/// The wake's scalar keys: spacing, wake speed, look-ahead and boundary layers.
+fn check_scalars(file: &Path, s: &SatelliteSection) -> Result<(), DeckError> {
     if !(s.spacing > 0.0) {
         return Err(err(
             file,
@@ -149,6 +148,32 @@ pub(super) fn check_satellite(
             found,
         ));
     }
+    Ok(())
+}
+
+/// Checks `[satellite]`; `index_of` resolves a material name (deck key or library) to its
+/// scene index, adding library materials as needed.
+pub(super) fn check_satellite(
+    file: &Path,
+    s: &SatelliteSection,
+    dim: usize,
+    bodies: &[Body],
+    h_of: &dyn Fn(f64) -> f64,
+    index_of: &mut dyn FnMut(&str, String) -> Result<u32, DeckError>,
+) -> Result<SatelliteScene, DeckError> {
+    if dim != 3 {
+        return Err(err(
+            file,
+            "satellite",
+            "a 3D deck (simulation.dimension = 3)",
+            format!("dimension {dim}"),
+        ));
+    }
+    let base = file.parent().unwrap_or(Path::new("."));
+    let urdf = base.join(&s.urdf);
+    let options = satellite_options(file, s, base, &urdf)?;
+    let placement = placement(file, s)?;
+    check_scalars(file, s)?;
     let impactor = bodies
         .iter()
         .map(|b| {
