@@ -110,13 +110,14 @@ impl<const D: usize> Simulation<D> {
                 } else {
                     self.verlet.candidates()
                 };
-                solid::solid_forces_scaled::<D, K>(
+                solid::solid_forces_in::<D, K>(
                     p,
                     &mut st,
                     nl,
                     &self.options.forces,
                     &self.options.solid,
                     &scale,
+                    &mut self.solid_work,
                 );
                 if !wall_list.is_empty() {
                     walls::add_ghost_forces::<D, K>(

@@ -129,6 +129,8 @@ pub struct Simulation<const D: usize> {
     alpha: Vec<f64>,
     /// The pair work of the last evaluation (compatible energy; empty otherwise).
     work: PairWork<D>,
+    /// The solid pair loop's buffers, kept between evaluations (no allocation per step).
+    solid_work: crate::sph::solid_pairs::SolidWork<D>,
     /// The first kick's energy rates E0 + dt E1 (compatible energy; empty otherwise).
     kick_rates: KickRates,
     /// Strength and damage constants per material.
@@ -167,6 +169,7 @@ impl<const D: usize> Simulation<D> {
             eta: Vec::new(),
             alpha: Vec::new(),
             work: PairWork::default(),
+            solid_work: Default::default(),
             kick_rates: KickRates::default(),
             models,
             physics,

@@ -9,6 +9,7 @@ pub mod neighbors;
 pub mod pairs;
 pub mod particles;
 pub mod solid;
+pub mod solid_pairs;
 pub mod stress;
 pub mod switches;
 pub mod timestep;

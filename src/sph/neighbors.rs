@@ -56,6 +56,9 @@ pub struct NeighborList {
     /// slowest axis, about n/[`MAX_STRIPS`] particles each. Used by [`super::pairs`] to give
     /// each thread its own slots; empty when unknown (one strip).
     pub strips: Vec<u32>,
+    /// `upper[i]..offsets[i+1]` are particle `i`'s neighbours j > i (found once per build, for
+    /// the pair-once loops of [`super::pairs`]); empty when unknown.
+    pub upper: Vec<u32>,
 }
 
 /// True when `xi` and `xj` are closer than `reach` (h_i + h_j, plus the skin in a Verlet
@@ -76,6 +79,18 @@ impl NeighborList {
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
         &self.neighbors[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+    }
+    /// The neighbours j > i of slot `i` (the tail of its list, which is in slot order).
+    #[inline(always)]
+    pub fn upper_of(&self, i: usize) -> &[u32] {
+        let end = self.offsets[i + 1] as usize;
+        match self.upper.get(i) {
+            Some(&u) => &self.neighbors[u as usize..end],
+            None => {
+                let list = self.of(i);
+                &list[list.partition_point(|&j| j as usize <= i)..]
+            }
+        }
     }
     /// Total number of (directed) pairs.
     pub fn pairs(&self) -> usize {
@@ -369,10 +384,17 @@ fn stitch(n: usize, chunks: Vec<(Vec<u32>, Vec<u32>)>) -> NeighborList {
     let total: usize = chunks.iter().map(|c| c.1.len()).sum();
     let mut offsets = Vec::with_capacity(n + 1);
     let mut neighbors = Vec::with_capacity(total);
+    let mut upper = Vec::with_capacity(n);
     offsets.push(0u32);
     for (counts, list) in chunks {
+        let mut at = 0usize;
         for c in counts {
             let last = *offsets.last().unwrap_or(&0);
+            // Each list is in slot order: its neighbours j > i are its tail.
+            let i = offsets.len() - 1;
+            let own = &list[at..at + c as usize];
+            upper.push(last + own.partition_point(|&j| j as usize <= i) as u32);
+            at += c as usize;
             offsets.push(last + c);
         }
         neighbors.extend_from_slice(&list);
@@ -381,6 +403,7 @@ fn stitch(n: usize, chunks: Vec<(Vec<u32>, Vec<u32>)>) -> NeighborList {
         offsets,
         neighbors,
         strips: Vec::new(),
+        upper,
     }
 }
 

@@ -62,9 +62,23 @@ where
     S: Default + Send,
     F: Fn(usize, &[u32], &mut StripSums<'_, A>, &mut S) + Sync,
 {
+    let mut out = Vec::new();
+    accumulate_into(n, nl, &mut out, visit);
+    out
+}
+
+/// [`accumulate`] into the caller's buffer `out` (resized to `n` and zeroed), so that a loop run
+/// every step allocates nothing once the particle count is reached.
+pub fn accumulate_into<A, S, F>(n: usize, nl: &NeighborList, out: &mut Vec<A>, visit: F)
+where
+    A: Accumulate,
+    S: Default + Send,
+    F: Fn(usize, &[u32], &mut StripSums<'_, A>, &mut S) + Sync,
+{
     let b = bounds(n, nl);
     let strips = b.len() - 1;
-    let mut out = vec![A::zero(); n];
+    out.clear();
+    out.resize(n, A::zero());
     for parity in 0..2 {
         // Strips s = parity, parity + 2, …, each with the slots of s and s + 1: disjoint.
         let mut pieces = Vec::with_capacity(strips / 2 + 1);
@@ -83,14 +97,11 @@ where
             let mut scratch = S::default();
             for i in lo..b[s + 1] {
                 // The list is in increasing slot order: the pairs j > i are its tail.
-                let list = nl.of(i);
-                debug_assert!(list.windows(2).all(|w| w[0] < w[1]));
-                let upper = &list[list.partition_point(|&j| j as usize <= i)..];
-                visit(i, upper, &mut sums, &mut scratch);
+                debug_assert!(nl.of(i).windows(2).all(|w| w[0] < w[1]));
+                visit(i, nl.upper_of(i), &mut sums, &mut scratch);
             }
         });
     }
-    out
 }
 
 #[cfg(test)]

@@ -23,8 +23,9 @@
 use super::equations::ForceOptions;
 use super::kernel::KernelShape;
 use super::neighbors::{within, NeighborList};
-use super::pairs::{self, Accumulate, StripSums};
+use super::pairs::{self, StripSums};
 use super::particles::{Particles, Vector};
+use super::solid_pairs::{self, Isa, Packed, PairParams, PairScratch, PairSums, SolidWork};
 use super::stress::{effective_stress, Matrix, StressFields};
 use super::switches::ViscosityScale;
 use super::PAR_MIN_LEN;
@@ -112,29 +113,34 @@ pub struct SolidOptions {
     pub body_contact: BodyContact,
 }
 
-/// R_i of the artificial stress for every particle.
-fn artificial_stress_tensors<const D: usize>(
-    p: &Particles<D>,
-    st: &StressFields<D>,
-    eps: f64,
-) -> Vec<Matrix<D>> {
-    (0..p.len())
-        .into_par_iter()
-        .with_min_len(PAR_MIN_LEN)
-        .map(|i| {
-            let sig = effective_stress(p.p[i], &st.s[i], st.damage[i]);
-            let (lam, q) = symmetric_eigen(sig);
-            let mut r = Matrix::<D>::zeros();
-            let rho2 = p.rho[i] * p.rho[i];
-            for a in 0..D {
-                if lam[a] > 0.0 {
-                    let qa = q.column(a);
-                    r -= qa * qa.transpose() * (eps * lam[a] / rho2);
-                }
-            }
-            r
-        })
-        .collect()
+/// R_i of the artificial stress of one particle (module doc) from its effective stress `sig`.
+fn artificial_stress_tensor<const D: usize>(sig: Matrix<D>, rho: f64, eps: f64) -> Matrix<D> {
+    let mut r = Matrix::<D>::zeros();
+    if all_compressive(&sig) {
+        // Every principal stress < 0: R = 0, as the rotations below would give.
+        return r;
+    }
+    let (lam, q) = symmetric_eigen(sig);
+    let rho2 = rho * rho;
+    for a in 0..D {
+        if lam[a] > 0.0 {
+            let qa = q.column(a);
+            r -= qa * qa.transpose() * (eps * lam[a] / rho2);
+        }
+    }
+    r
+}
+
+/// True when every eigenvalue of the symmetric `a` is negative by a margin that the round-off
+/// of [`symmetric_eigen`] (a few ulps of |a|) cannot cross: each Gershgorin disc,
+/// a_kk + Σ_{l≠k} |a_kl|, lies below −10⁻⁹ |a|. A compressed particle (most of them in an
+/// impact) then skips the rotations, with the same R = 0 they would give.
+fn all_compressive<const D: usize>(a: &Matrix<D>) -> bool {
+    let margin = 1e-9 * a.norm();
+    (0..D).all(|k| {
+        let off: f64 = (0..D).filter(|&l| l != k).map(|l| a[(k, l)].abs()).sum();
+        a[(k, k)] + off < -margin
+    })
 }
 
 /// Eigenvalues and eigenvectors (columns) of a symmetric D×D matrix by cyclic Jacobi rotations
@@ -171,48 +177,6 @@ pub fn symmetric_eigen<const D: usize>(mut a: Matrix<D>) -> (Vector<D>, Matrix<D
         }
     }
     (Vector::<D>::from_fn(|k, _| a[(k, k)]), q)
-}
-
-/// A strip's workspace in the solid pair loop: the pairs of one particle within the support,
-/// and their scalar factors.
-#[derive(Default)]
-struct PairScratch {
-    kept: Vec<u32>,
-    scalars: Vec<[f64; 3]>,
-}
-
-/// One particle's sums of the solid pair loop ([`pairs::accumulate`]).
-#[derive(Clone, Copy)]
-struct PairSums<const D: usize> {
-    a: Vector<D>,
-    de: f64,
-    drho: f64,
-    mu_max: f64,
-    /// max |v_ij|² (the square root is taken once, at the end).
-    vrel2_max: f64,
-    grad_v: Matrix<D>,
-}
-
-impl<const D: usize> Accumulate for PairSums<D> {
-    fn zero() -> Self {
-        PairSums {
-            a: Vector::<D>::zeros(),
-            de: 0.0,
-            drho: 0.0,
-            mu_max: 0.0,
-            vrel2_max: 0.0,
-            grad_v: Matrix::<D>::zeros(),
-        }
-    }
-    #[inline(always)]
-    fn merge(&mut self, o: &Self) {
-        self.a += o.a;
-        self.de += o.de;
-        self.drho += o.drho;
-        self.mu_max = self.mu_max.max(o.mu_max);
-        self.vrel2_max = self.vrel2_max.max(o.vrel2_max);
-        self.grad_v += o.grad_v;
-    }
 }
 
 /// B_i⁻ᵀ for every particle, B_i = −Σ_j V_j (x_i − x_j) ⊗ ∇_i W_ij over the pairs that enter
@@ -278,181 +242,60 @@ pub fn solid_forces_scaled<const D: usize, K: KernelShape>(
     solid: &SolidOptions,
     visc_scale: &ViscosityScale,
 ) {
+    let mut work = SolidWork::default();
+    solid_forces_in::<D, K>(p, st, nl, opt, solid, visc_scale, &mut work);
+}
+
+/// [`solid_forces_scaled`] with the buffers of `work`, kept by the caller from one evaluation to
+/// the next. The pair arithmetic is [`super::solid_pairs`]'.
+pub fn solid_forces_in<const D: usize, K: KernelShape>(
+    p: &mut Particles<D>,
+    st: &mut StressFields<D>,
+    nl: &NeighborList,
+    opt: &ForceOptions,
+    solid: &SolidOptions,
+    visc_scale: &ViscosityScale,
+    work: &mut SolidWork<D>,
+) {
     let n = p.len();
-    let visc = opt.viscosity;
-    let visc_on = !visc.is_off();
-    let art = solid
-        .artificial_stress
-        .map(|a| (a, artificial_stress_tensors(p, st, a.epsilon)));
-    let corrected = solid.corrected_gradient;
-    let frictionless = solid.body_contact == BodyContact::Frictionless;
-    let body = &p.body;
-    let st_ro: &StressFields<D> = st;
-    let sums: Vec<PairSums<D>> = {
-        let st = st_ro;
-        let (x, v, m, rho, pr, c, h) = (&p.x, &p.v, &p.m, &p.rho, &p.p, &p.c, &p.h);
-        let sig: Vec<Matrix<D>> = (0..n)
-            .into_par_iter()
-            .with_min_len(PAR_MIN_LEN)
-            .map(|i| effective_stress(pr[i], &st.s[i], st.damage[i]) / (rho[i] * rho[i]))
-            .collect();
-        // Between bodies in frictionless contact: −max(p, 0)/ρ² I only.
-        let contact = |k: usize| -(pr[k].max(0.0) / (rho[k] * rho[k]));
-        // B_i⁻ᵀ per particle when corrected (identity otherwise: no pass, no cost).
-        let binv_t: Vec<Matrix<D>> = if corrected {
-            correction_matrices::<D, K>(p, nl, frictionless)
-        } else {
-            Vec::new()
-        };
-        // V_j = m_j/ρ_j, the same division once per particle instead of once per pair.
-        let vol: Vec<f64> = (0..n)
-            .into_par_iter()
-            .with_min_len(PAR_MIN_LEN)
-            .map(|j| m[j] / rho[j])
-            .collect();
-        let volume_form = opt.interface == InterfaceForm::Volume;
-        let material = &p.material;
-        // One evaluation per pair ([`pairs`]): with x_ji = −x_ij, v_ji = −v_ij and the symmetric
-        // h_ij, Π_ij, f_ij and R_i + R_j, particle j's terms of the module doc's sums are the
-        // pair's force with the opposite sign, −m_i m_j F_ij, its own work
-        // −m_i v_ij·(σ_j/ρ_j² ∇̃_j W_ij + ½ (Π…) ∇W_ij), its continuity term m_i v_ij·∇W_ij and
-        // its velocity gradient −V_i v_ij ⊗ ∇̃_j W_ij.
-        pairs::accumulate(
-            n,
-            nl,
-            |i, upper, sums: &mut StripSums<'_, PairSums<D>>, scratch: &mut PairScratch| {
-                let mut s = PairSums::<D>::zero();
-                let (xi, vi, hi, ci, rhoi, mi) = (x[i], v[i], h[i], c[i], rho[i], m[i]);
-                let sig_i = sig[i];
-                // Pass 0, the pairs within the support (`upper` may be Verlet candidates): the
-                // test of the search ([`within`]), branch-free, into the strip's own scratch.
-                let PairScratch { kept, scalars } = scratch;
-                kept.clear();
-                kept.resize(upper.len(), 0);
-                let mut k = 0;
-                for &j in upper {
-                    let ju = j as usize;
-                    kept[k] = j;
-                    k += usize::from(within(&xi, &x[ju], hi + h[ju]));
-                }
-                kept.truncate(k);
-                // Pass 1, the scalar chains of every pair (square root and divisions, nothing
-                // carried from one pair to the next, so they overlap): dW/dr / r and (Π_ij, μ_ij).
-                scalars.clear();
-                // σ/h^(D+1) of the last h_ij seen: neighbours mostly share one h.
-                let (mut h_last, mut scale) = (f64::NAN, 0.0);
-                for &j in kept.iter() {
-                    let j = j as usize;
-                    let dx = xi - x[j];
-                    let r2 = dx.norm_squared();
-                    let r = r2.sqrt();
-                    let hij = 0.5 * (hi + h[j]);
-                    if hij != h_last {
-                        (h_last, scale) = (hij, K::dw_dr_scale(hij, D));
-                    }
-                    // scale · df(r/h) = K::dw_dr(r, hij, D), bit for bit.
-                    let fac = scale * K::df(r / hij, D) / r;
-                    let (pij, mu) = if visc_on {
-                        let dv = vi - v[j];
-                        let (pij, mu) = visc.pi(
-                            dv.dot(&dx),
-                            r2,
-                            hij,
-                            0.5 * (ci + c[j]),
-                            0.5 * (rhoi + rho[j]),
-                        );
-                        (pij * visc_scale.pair(i, j), mu)
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    scalars.push([fac, pij, mu]);
-                }
-                // Pass 2, the tensor sums of both sides.
-                for (&j, &[fac, pij, mu]) in kept.iter().zip(scalars.iter()) {
-                    let j = j as usize;
-                    let dx = xi - x[j];
-                    let r2 = dx.norm_squared();
-                    if r2 == 0.0 {
-                        continue;
-                    }
-                    let hij = 0.5 * (hi + h[j]);
-                    let grad = dx * fac;
-                    let (gi, gj) = if corrected {
-                        (binv_t[i] * grad, binv_t[j] * grad)
-                    } else {
-                        (grad, grad)
-                    };
-                    let dv = vi - v[j];
-                    let mj = m[j];
-                    let across = frictionless && body[i] != body[j];
-                    let (mut sig_ij, mut sig_ji) = if across {
-                        let id = Matrix::<D>::identity();
-                        (id * contact(i), id * contact(j))
-                    } else {
-                        (sig_i, sig[j])
-                    };
-                    // Between materials, the volume form ([`InterfaceForm`]): σ/ρ_i² → σ/(ρ_i ρ_j).
-                    let volume_pair = volume_form && material[i] != material[j];
-                    if volume_pair {
-                        let q = rhoi / rho[j];
-                        sig_ij *= q;
-                        sig_ji /= q;
-                    }
-                    let mut sym = Matrix::<D>::zeros();
-                    let mut mu_pair = 0.0;
-                    if visc_on {
-                        sym -= Matrix::<D>::identity() * pij;
-                        mu_pair = -mu;
-                    }
-                    if let (Some((a, r_t)), false) = (&art, across) {
-                        let r = r2.sqrt();
-                        let dp = 0.5 * (st.spacing[i] + st.spacing[j]);
-                        let f = K::w(r, hij, D) / K::w(dp, hij, D);
-                        let fn_ = if a.n == 4.0 {
-                            let f2 = f * f;
-                            f2 * f2
-                        } else {
-                            f.powf(a.n)
-                        };
-                        sym += (r_t[i] + r_t[j]) * fn_;
-                    }
-                    let half_visc = sym * grad * 0.5;
-                    let (force, work_i, work_j) = if corrected {
-                        let (ti, tj) = (sig_ij * gi, sig_ji * gj);
-                        (ti + tj + sym * grad, ti + half_visc, tj + half_visc)
-                    } else {
-                        // One matrix-vector product per term when B = I.
-                        let (ti, tj) = (sig_ij * grad, sig_ji * grad);
-                        (ti + tj + sym * grad, ti + half_visc, tj + half_visc)
-                    };
-                    let dv_grad = dv.dot(&grad);
-                    let (drho_i, drho_j) = if volume_pair {
-                        (rhoi * vol[j] * dv_grad, rho[j] * vol[i] * dv_grad)
-                    } else {
-                        (mj * dv_grad, mi * dv_grad)
-                    };
-                    let dv2 = dv.norm_squared();
-                    s.a += force * mj;
-                    s.de -= mj * dv.dot(&work_i);
-                    s.drho += drho_i;
-                    s.mu_max = s.mu_max.max(mu_pair);
-                    s.vrel2_max = s.vrel2_max.max(dv2);
-                    let t = sums.at(j);
-                    t.a -= force * mi;
-                    t.de -= mi * dv.dot(&work_j);
-                    t.drho += drho_j;
-                    t.mu_max = t.mu_max.max(mu_pair);
-                    t.vrel2_max = t.vrel2_max.max(dv2);
-                    if !across {
-                        s.grad_v -= dv * gi.transpose() * vol[j];
-                        t.grad_v -= dv * gj.transpose() * vol[i];
-                    }
-                }
-                sums.at(i).merge(&s);
-            },
-        )
+    let prm = PairParams {
+        visc: opt.viscosity,
+        visc_on: !opt.viscosity.is_off(),
+        art_n: solid.artificial_stress.map(|a| a.n),
+        frictionless: solid.body_contact == BodyContact::Frictionless,
+        volume_form: opt.interface == InterfaceForm::Volume,
     };
-    for (i, s) in sums.into_iter().enumerate() {
+    let eps = solid.artificial_stress.map(|a| a.epsilon);
+    pack(p, st, eps, visc_scale, &mut work.packed);
+    work.xh.clear();
+    work.xh.extend((0..n).map(|i| {
+        let mut e = [0.0; 4];
+        e[..D].copy_from_slice(p.x[i].as_slice());
+        e[3] = p.h[i];
+        e
+    }));
+    // B_i⁻ᵀ per particle when corrected (identity otherwise: no pass, no cost).
+    let binv_t: Vec<Matrix<D>> = if solid.corrected_gradient {
+        correction_matrices::<D, K>(p, nl, prm.frictionless)
+    } else {
+        Vec::new()
+    };
+    let isa = Isa::detect();
+    let (pk, xh) = (&work.packed, &work.xh);
+    // One evaluation per pair ([`pairs`]): with x_ji = −x_ij, v_ji = −v_ij and the symmetric
+    // h_ij, Π_ij, f_ij and R_i + R_j, particle j's terms of the module doc's sums are the
+    // pair's force with the opposite sign, −m_i m_j F_ij, its own work
+    // −m_i v_ij·(σ_j/ρ_j² ∇̃_j W_ij + ½ (Π…) ∇W_ij), its continuity term m_i v_ij·∇W_ij and
+    // its velocity gradient −V_i v_ij ⊗ ∇̃_j W_ij.
+    pairs::accumulate_into(
+        n,
+        nl,
+        &mut work.sums,
+        |i, upper, sums: &mut StripSums<'_, PairSums<D>>, scratch: &mut PairScratch| {
+            solid_pairs::visit_with::<D, K>(isa, i, upper, sums, scratch, pk, xh, &binv_t, &prm);
+        },
+    );
+    for (i, s) in work.sums.iter().enumerate() {
         let pair = super::equations::Sums {
             a: s.a,
             de: s.de,
@@ -463,4 +306,45 @@ pub fn solid_forces_scaled<const D: usize, K: KernelShape>(
         super::equations::store(p, i, &pair, opt);
         st.grad_v[i] = s.grad_v;
     }
+}
+
+/// Fills `packed` with every particle's record ([`Packed`]): σ/ρ² with σ = −p I + S (damage
+/// applied), R_i of the artificial stress when `eps` is given, the switches' factors.
+fn pack<const D: usize>(
+    p: &Particles<D>,
+    st: &StressFields<D>,
+    eps: Option<f64>,
+    scale: &ViscosityScale,
+    packed: &mut Vec<Packed<D>>,
+) {
+    packed.resize(p.len(), Packed::default());
+    packed
+        .par_iter_mut()
+        .with_min_len(PAR_MIN_LEN)
+        .enumerate()
+        .for_each(|(i, k)| {
+            let (pr, rho) = (p.p[i], p.rho[i]);
+            let sig = effective_stress(pr, &st.s[i], st.damage[i]);
+            let r = eps.map_or([0.0; 6], |e| {
+                solid_pairs::pack_sym(&artificial_stress_tensor(sig, rho, e), 1.0)
+            });
+            *k = Packed {
+                x: p.x[i].into(),
+                h: p.h[i],
+                v: p.v[i].into(),
+                sig: solid_pairs::pack_sym(&sig, rho * rho),
+                r,
+                c: p.c[i],
+                rho,
+                inv_rho: 1.0 / rho,
+                m: p.m[i],
+                vol: p.m[i] / rho,
+                dp: st.spacing[i],
+                alpha: scale.alpha.get(i).copied().unwrap_or(1.0),
+                balsara: scale.balsara.get(i).copied().unwrap_or(1.0),
+                contact: -(pr.max(0.0) / (rho * rho)),
+                material: p.material[i],
+                body: p.body[i],
+            };
+        });
 }
