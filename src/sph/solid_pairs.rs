@@ -72,7 +72,7 @@ pub struct Packed<const D: usize> {
     pub x: [f64; D],
     pub h: f64,
     pub v: [f64; D],
-    /// σ/ρ², symmetric, packed ([`sym`]).
+    /// σ/ρ², symmetric, packed (the diagonal first, then (0, 1), (0, 2), (1, 2)).
     pub sig: [f64; 6],
     /// The artificial stress R (zero without it), packed.
     pub r: [f64; 6],
@@ -586,7 +586,7 @@ unsafe fn visit_avx2<const D: usize, K: KernelShape, const CORR: bool>(
     visit::<D, K, CORR>(i, upper, sums, scratch, pk, xh, binv, prm)
 }
 
-/// [`visit`] in the variant `isa` (detected by the caller), for the corrected gradient when
+/// `visit` in the variant `isa` (detected by the caller), for the corrected gradient when
 /// `binv` is not empty.
 #[allow(clippy::too_many_arguments)]
 pub fn visit_with<const D: usize, K: KernelShape>(
