@@ -27,7 +27,7 @@ pub struct Args {
     plot: Option<PathBuf>,
     /// With --plot: take the rows from these JSON files (written by --json) instead of running
     /// the cases; a case in several files is taken from the last.
-    #[arg(long, value_name = "FILE", requires = "plot")]
+    #[arg(long, value_name = "FILE", requires = "plot", num_args = 1..)]
     from: Vec<PathBuf>,
 }
 

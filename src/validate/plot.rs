@@ -196,6 +196,41 @@ fn log_range(v: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     (lo / pad)..(hi * pad)
 }
 
+/// Tick values of a log axis over `r`: the powers of ten inside it with their 2× and 5×
+/// (only the powers over more than three decades); a range narrower than that, which may hold
+/// no power of ten at all (a reported length that moves by a few percent), gets five ticks
+/// spaced evenly in log, each rounded to two significant digits.
+fn log_ticks(r: &std::ops::Range<f64>) -> Vec<f64> {
+    let (lo, hi) = (r.start, r.end);
+    let decades = (hi / lo).log10();
+    let mut ticks: Vec<f64> = Vec::new();
+    let mut p = 10f64.powf(lo.log10().floor());
+    while p <= hi {
+        let mantissas: &[f64] = if decades > 3.0 {
+            &[1.0]
+        } else {
+            &[1.0, 2.0, 5.0]
+        };
+        ticks.extend(
+            mantissas
+                .iter()
+                .map(|m| m * p)
+                .filter(|t| (lo..=hi).contains(t)),
+        );
+        p *= 10.0;
+    }
+    if ticks.len() >= 3 {
+        return ticks;
+    }
+    (0..5)
+        .map(|k| {
+            let t = lo * (hi / lo).powf((k as f64 + 0.5) / 5.0);
+            let scale = 10f64.powf(t.log10().floor() - 1.0);
+            (t / scale).round() * scale
+        })
+        .collect()
+}
+
 fn figure(path: &Path, case: &str, cs: &[Curve]) -> Result<(), String> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let (cols, nrows) = grid(cs.len());
@@ -244,7 +279,10 @@ fn panel(area: &Area<'_>, c: &Curve) -> Result<(), String> {
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(xr.clone().log_scale(), yr.log_scale())
+        .build_cartesian_2d(
+            xr.clone().log_scale().with_key_points(log_ticks(&xr)),
+            yr.clone().log_scale().with_key_points(log_ticks(&yr)),
+        )
         .map_err(|x| e(&x))?;
     chart
         .configure_mesh()
@@ -252,8 +290,8 @@ fn panel(area: &Area<'_>, c: &Curve) -> Result<(), String> {
         .y_desc(if c.is_error { "error" } else { "value" })
         .label_style((FAMILY, 13))
         .axis_desc_style((FAMILY, 14))
-        .y_label_formatter(&|v| format!("{v:.1e}"))
-        .x_label_formatter(&|v| format!("{v:.2}"))
+        .y_label_formatter(&|v| format!("{v:.2e}"))
+        .x_label_formatter(&|v| format!("{v:.3}"))
         .draw()
         .map_err(|x| e(&x))?;
     let blue = RGBColor(31, 119, 180);
@@ -351,5 +389,17 @@ mod tests {
             "{md}"
         );
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn log_ticks_label_every_range() {
+        // Over decades: the powers of ten and their 2× and 5×, all inside the range.
+        let t = log_ticks(&(3e-4..2e-2));
+        assert_eq!(t, vec![5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2]);
+        // A reported length between 20 and 22 mm holds no power of ten: five ticks inside.
+        let t = log_ticks(&(20.0..22.0));
+        assert_eq!(t.len(), 5);
+        assert!(t.iter().all(|v| (20.0..=22.0).contains(v)), "{t:?}");
+        assert!(t.windows(2).all(|w| w[0] <= w[1]), "{t:?}");
     }
 }

@@ -87,7 +87,7 @@ pub fn run_2d(level: Level) -> Result<Vec<Row>, ValidateError> {
         let (length, foot) = rod_shape(&sim, dx);
         let rb = RowBuilder {
             case: "taylor_bar_2d",
-            resolution: format!("W/dx={:.0}", 0.0076 / dx),
+            resolution: format!("W_over_dx={:.0}", 0.0076 / dx),
             sim: &sim,
             wall_s: wall,
         };
