@@ -34,10 +34,19 @@
 //!    4's tolerance (a few particles struck in a large patch barely move an rms): its active
 //!    particles freeze into a
 //!    body welded by fixed joints to the rings' bodies (`attached_freeze`; the weld's
-//!    inelastic merge, within the tolerance, is heat), the rings stay in the solver, and their
-//!    pending half impulse of the last step goes with the patch. A quiet holed wall is rigid
-//!    again, so the debris flight behind it takes rigid-only steps; the patch wakes whole when
-//!    matter comes back at it.
+//!    inelastic merge, within the tolerance, is heat), the rings stay in the solver, and the
+//!    pending half impulse of the last step of the patch and the rings goes to the holders
+//!    through the rings. A quiet holed wall is rigid again, so the debris flight behind it
+//!    takes rigid-only steps; the patch wakes whole when matter comes back at it.
+//!
+//! 5′. Loose debris passing a held patch is no part of it: a free particle that departs from
+//!    the group's rigid fit beyond the tolerance and is linked (as fragments link,
+//!    [`super::fragments`]) to no particle that does not depart is left out of rule 5's test
+//!    and stays in SPH when the patch freezes; the patch's particles within one kernel support
+//!    of it stay in the solver as a ring of the patch's body, so it keeps meeting matter there
+//!    and its forces reach the body as impulses (`loose.rs`). Not while a loose particle would
+//!    wake the patch at once by the wake rule below (within two kernel supports of its
+//!    collider within the look-ahead, closing at its wake speed): the patch waits.
 //!
 //! Its mass properties and momenta come from its particles ([`super::freeze`]), given to
 //! rapier explicitly; its particles leave the solver with every field
@@ -93,6 +102,7 @@ use std::collections::BTreeMap;
 mod accounting;
 mod final_field;
 mod freezing;
+mod loose;
 mod package;
 mod rigid_time;
 mod waking;

@@ -344,6 +344,99 @@ fn a_held_patch_freezes_onto_its_holders_and_wakes_again_conserving() {
     );
 }
 
+#[test]
+fn a_held_patch_freezes_past_a_loose_particle_that_stays_in_sph() {
+    // The held-patch scene; when the plate's patch wakes, one particle of its far face is
+    // copied 1.8 spacings beyond it (unlinked, inside one kernel support) sliding along the
+    // face at 300 m/s: loose debris passing inside the isolation margin. Rule 5 alone keeps
+    // the patch in SPH while it is there (every particle must move rigidly with the patch);
+    // rule 5′ leaves it out: the patch freezes welded to the plate's ends with a ring of its
+    // particles about the loose one, which stays in SPH and keeps meeting them. Mass and
+    // momentum to round-off through it (the pending half impulse goes to the holders), and no
+    // freeze–wake churn.
+    let text = DECK_2D
+        .replace(
+            "check_every = 1",
+            "check_every = 1\nwake_radius = \"2 mm\"\nrigid_floor = \"50 m/s\"",
+        )
+        .replace("end_time = \"30 us\"", "end_time = \"80 us\"");
+    let s = scene(&text);
+    let mut sim = spun::<2>(&s, [0.0, 0.0, 0.0]);
+    let mut h = RigidSide::new(s.handover, None, &sim);
+    let end = 19.0e-6;
+    while h.state.stats.patch_wakes == 0 && sim.time < end {
+        step_with(&mut sim, &mut h, end).unwrap();
+    }
+    assert!(h.state.stats.patch_wakes > 0, "the plate woke a patch");
+    // The loose particle: a copy of the patch's far-face particle nearest y = -1 mm.
+    let p = &sim.particles;
+    let face = (0..p.len())
+        .filter(|&i| p.body[i] == 1 && !p.fixed[i])
+        .max_by(|&a, &b| {
+            let key = |i: usize| p.x[i][0] - (p.x[i][1] + 1e-3).abs();
+            key(a).total_cmp(&key(b))
+        })
+        .unwrap();
+    let mut take = vec![false; p.len()];
+    take[face] = true;
+    let mut one = p.clone().split_off(&take);
+    let dx = 0.2e-3;
+    one.id[0] = p.id.iter().copied().max().unwrap() + 1_000_000;
+    one.x[0][0] += 1.8 * dx;
+    one.v[0][1] += 300.0;
+    let loose_id = one.id[0];
+    sim.insert_particles(one).unwrap();
+    let h0 = h.state.stats.clone();
+    let start = h.ledger_row(&sim);
+    let (sp0, _) = scales(&start);
+    let mut froze_past = None;
+    while sim.time < end && froze_past.is_none() {
+        let before = h.state.stats.attached_freezes;
+        step_with(&mut sim, &mut h, end).unwrap();
+        if h.state.stats.attached_freezes > before {
+            let p = &sim.particles;
+            let Some(k) = (0..p.len()).find(|&i| p.id[i] == loose_id && !p.fixed[i]) else {
+                continue;
+            };
+            let near = (0..p.len())
+                .filter(|&i| p.fixed[i])
+                .map(|i| (p.x[i] - p.x[k]).norm() / p.h[k])
+                .fold(f64::INFINITY, f64::min);
+            froze_past = Some((sim.time, near));
+        }
+    }
+    let row = h.ledger_row(&sim);
+    let rel_m = (row.mass_kg - start.mass_kg).abs() / start.mass_kg;
+    let dp = (0..3)
+        .map(|k| (row.momentum[k] - start.momentum[k]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        / sp0;
+    let (freezes, wakes) = (
+        h.state.stats.freezes - h0.freezes,
+        h.state.stats.wakes + h.state.stats.patch_wakes - h0.wakes - h0.patch_wakes,
+    );
+    println!(
+        "froze past the loose particle at {:?} (t us, nearest ring / h), freezes {freezes}, \
+         wakes {wakes}, active {}, mass {rel_m:.1e}, momentum {dp:.1e}",
+        froze_past.map(|(t, d)| (t * 1e6, d)),
+        sim.active_particles()
+    );
+    let (_, near) = froze_past.expect("the patch freezes while the loose particle passes");
+    assert!(
+        near < 2.0,
+        "the loose particle meets a ring of the patch ({near} h)"
+    );
+    assert!(
+        freezes <= 3 && wakes <= 1,
+        "no churn: {freezes} freezes, {wakes} wakes"
+    );
+    assert!(
+        rel_m < 1e-12 && dp < 1e-12,
+        "mass {rel_m:e}, momentum {dp:e}"
+    );
+}
+
 const PAIR_DECK: &str = r#"
 [simulation]
 dimension = 2

@@ -67,6 +67,7 @@ impl<const D: usize> RigidSide<D> {
         let mut dwell = BTreeMap::new();
         let mut bound = BTreeMap::new();
         let mut ready = Vec::new();
+        let mut loose: Vec<Vec<usize>> = vec![Vec::new(); groups.count];
         for (f, idx) in members.iter_mut().enumerate() {
             if blocked[f] {
                 continue;
@@ -74,20 +75,14 @@ impl<const D: usize> RigidSide<D> {
             let held = !holders[f].is_empty();
             // Held groups: the largest deviation from the rigid fit of the whole group (rings
             // included), and its speed. The largest, not the rms: a few particles struck by
-            // debris in a large patch barely move the rms.
+            // debris in a large patch barely move the rms. Loose debris passing is left out
+            // (rule 5′, `loose.rs`).
             let ring_fit = if held {
-                let fit = self.fit(p, idx).map(|f| {
-                    let dev = idx
-                        .iter()
-                        .map(|&i| {
-                            let r = pad(&p.x[i]) - f.com.coords;
-                            (pad(&p.v[i]) - f.velocity - f.omega.cross(&r)).norm()
-                        })
-                        .fold(0.0, f64::max);
-                    (dev, f.velocity.norm())
-                });
-                idx.retain(|&i| !p.fixed[i]);
-                fit
+                let held_fit = self.held_fit(p, o, idx);
+                loose[f] = held_fit.loose;
+                let out = &loose[f];
+                idx.retain(|&i| !p.fixed[i] && !out.contains(&i));
+                held_fit.deviation
             } else {
                 None
             };
@@ -150,6 +145,7 @@ impl<const D: usize> RigidSide<D> {
             members,
             holders,
             rings,
+            loose,
         };
         self.freeze(sim, o, &sets, ready, horizon)
     }
@@ -196,6 +192,7 @@ impl<const D: usize> RigidSide<D> {
         let two_d = D == 2;
         let mut take = vec![false; sim.particles.len()];
         let mut chosen = Vec::new();
+        let mut copies: Option<Particles<D>> = None;
         for (f, fit) in ready {
             let p = &sim.particles;
             let idx = &sets.members[f];
@@ -217,6 +214,10 @@ impl<const D: usize> RigidSide<D> {
             // would be a rapier contact, as the wake rule leaves it (a patch lying against
             // the frame or board next to it, at a few m/s, never froze, and its SPH steps
             // never ended).
+            let passing = &sets.loose[f];
+            if self.loose_would_wake(p, passing, shape.as_ref(), &fit, wake_speed, horizon) {
+                continue;
+            }
             if let Some(c) = self.bodies.as_ref() {
                 let pose = Isometry3::from_parts(
                     Translation3::from(fit.com.coords),
@@ -234,11 +235,17 @@ impl<const D: usize> RigidSide<D> {
                 continue;
             };
             let welded = self.weld_to_holders(body, &sets.holders[f]);
-            // The rings' forces of the last step had only the patch as partner: their pending
-            // half impulse ½dt F (boundary.rs) goes with the patch, or momentum would drift.
-            for &i in &sets.rings[f] {
-                sim.particles.dvdt[i] = Vector::<D>::zeros();
+            // Loose debris passing (rule 5′) keeps meeting the patch at a ring of it.
+            if let Some(ring) = self.loose_ring(&sim.particles, idx, passing, body, &fit) {
+                match copies.as_mut() {
+                    Some(all) => all.append(ring),
+                    None => copies = Some(ring),
+                }
             }
+            // The rings' forces of the last step had the patch and the loose particles as
+            // partners: their pending half impulse ½dt F (boundary.rs) and the patch's go to
+            // the holders, or momentum would drift.
+            loose::pending_on_holders(&mut sim.particles, idx, &sets.rings[f]);
             for &i in idx {
                 take[i] = true;
             }
@@ -284,7 +291,10 @@ impl<const D: usize> RigidSide<D> {
             ));
             self.state.frozen.push(frozen);
         }
-        Ok(())
+        match copies {
+            Some(c) => sim.insert_particles(c),
+            None => Ok(()),
+        }
     }
 
     /// Welds a just-frozen patch's body to the bodies whose rings held it (fixed joints
@@ -360,12 +370,15 @@ impl<const D: usize> RigidSide<D> {
 }
 
 /// The groups of a freeze check: each particle's group label, and per group its members (the
-/// active ones of a held group), the bodies of its rings and the rings' indices (rule 5).
+/// active ones of a held group, loose debris left out), the bodies of its rings, the rings'
+/// indices (rule 5) and the loose particles (rule 5′).
 pub(super) struct Groups {
     label: Vec<u32>,
     members: Vec<Vec<usize>>,
     holders: Vec<Vec<BodyId>>,
     rings: Vec<Vec<usize>>,
+    /// Loose particles passing a held group (rule 5′), which stay in SPH.
+    loose: Vec<Vec<usize>>,
 }
 
 /// The rms distance of particles `idx` of `p` from `com` and their mean spacing, m.
