@@ -264,16 +264,10 @@ pub fn solid_forces_in<const D: usize, K: KernelShape>(
         art_n: solid.artificial_stress.map(|a| a.n),
         frictionless: solid.body_contact == BodyContact::Frictionless,
         volume_form: opt.interface == InterfaceForm::Volume,
+        switches: !visc_scale.is_identity(),
     };
     let eps = solid.artificial_stress.map(|a| a.epsilon);
-    pack(p, st, eps, visc_scale, &mut work.packed);
-    work.xh.clear();
-    work.xh.extend((0..n).map(|i| {
-        let mut e = [0.0; 4];
-        e[..D].copy_from_slice(p.x[i].as_slice());
-        e[3] = p.h[i];
-        e
-    }));
+    pack(p, st, eps, visc_scale, &mut work.packed, &mut work.xh);
     // B_i⁻ᵀ per particle when corrected (identity otherwise: no pass, no cost).
     let binv_t: Vec<Matrix<D>> = if solid.corrected_gradient {
         correction_matrices::<D, K>(p, nl, prm.frictionless)
@@ -308,7 +302,7 @@ pub fn solid_forces_in<const D: usize, K: KernelShape>(
     }
 }
 
-/// Fills `packed` with every particle's record ([`Packed`]): σ/ρ² with σ = −p I + S (damage
+/// Fills `packed` with every particle's record ([`Packed`]) and `xh` with its x and h: σ/ρ² with σ = −p I + S (damage
 /// applied), R_i of the artificial stress when `eps` is given, the switches' factors.
 fn pack<const D: usize>(
     p: &Particles<D>,
@@ -316,13 +310,18 @@ fn pack<const D: usize>(
     eps: Option<f64>,
     scale: &ViscosityScale,
     packed: &mut Vec<Packed<D>>,
+    xh: &mut Vec<[f64; 4]>,
 ) {
     packed.resize(p.len(), Packed::default());
+    xh.resize(p.len(), [0.0; 4]);
     packed
         .par_iter_mut()
+        .zip(xh.par_iter_mut())
         .with_min_len(PAR_MIN_LEN)
         .enumerate()
-        .for_each(|(i, k)| {
+        .for_each(|(i, (k, xh))| {
+            xh[..D].copy_from_slice(p.x[i].as_slice());
+            xh[3] = p.h[i];
             let (pr, rho) = (p.p[i], p.rho[i]);
             let sig = effective_stress(pr, &st.s[i], st.damage[i]);
             let r = eps.map_or([0.0; 6], |e| {

@@ -197,6 +197,8 @@ pub struct PairParams {
     pub art_n: Option<f64>,
     pub frictionless: bool,
     pub volume_form: bool,
+    /// Whether either viscosity switch is on (else their factors are 1 and not read).
+    pub switches: bool,
 }
 
 /// A strip's workspace: the neighbours of i within the support.
@@ -211,6 +213,9 @@ struct Scalars<const D: usize> {
     dv: [[f64; L]; D],
     /// dW/dr / r.
     fac: [f64; L],
+    /// r/h_ij and h_ij.
+    q: [f64; L],
+    hij: [f64; L],
     /// Π_ij × the switches' factor.
     pij: [f64; L],
     /// −μ_ij (≥ 0), or 0.
@@ -276,7 +281,9 @@ fn within_support<const D: usize>(i: usize, upper: &[u32], xh: &[[f64; 4]], kept
     kept.truncate(k);
 }
 
-/// The first lane loop: separations, kernel gradient factor, viscosity, f_ij^n.
+/// The first lane loops: separations, kernel gradient factor, viscosity, f_ij^n. Fields that
+/// only an option reads (the switches' factors, body, material, Δp) are gathered in loops of
+/// their own, run only when the option is on.
 #[inline(always)]
 fn scalars<const D: usize, K: KernelShape>(
     pi: &Packed<D>,
@@ -286,7 +293,23 @@ fn scalars<const D: usize, K: KernelShape>(
     s: &mut Scalars<D>,
 ) {
     let last = pk.len() - 1;
-    let n4 = prm.art_n == Some(4.0);
+    let mut switch = [1.0; L];
+    if prm.switches {
+        for l in 0..L {
+            let pj = &pk[idx[l].min(last)];
+            switch[l] = (0.5 * (pi.alpha + pj.alpha)) * (0.5 * (pi.balsara + pj.balsara));
+        }
+    }
+    if prm.frictionless {
+        for l in 0..L {
+            s.across[l] = pi.body != pk[idx[l].min(last)].body;
+        }
+    }
+    if prm.volume_form {
+        for l in 0..L {
+            s.volume[l] = pi.material != pk[idx[l].min(last)].material;
+        }
+    }
     for l in 0..L {
         let pj = &pk[idx[l].min(last)];
         let mut r2 = 0.0;
@@ -302,34 +325,33 @@ fn scalars<const D: usize, K: KernelShape>(
         let r = r2.sqrt();
         let hij = 0.5 * (pi.h + pj.h);
         let q = r / hij;
+        s.q[l] = q;
+        s.hij[l] = hij;
         s.fac[l] = K::dw_dr_scale(hij, D) * K::df(q, D) / r;
         let (pij, mu) = prm
             .visc
             .pi(vdotr, r2, hij, 0.5 * (pi.c + pj.c), 0.5 * (pi.rho + pj.rho));
-        let switch = (0.5 * (pi.alpha + pj.alpha)) * (0.5 * (pi.balsara + pj.balsara));
-        s.pij[l] = if prm.visc_on { pij * switch } else { 0.0 };
+        s.pij[l] = if prm.visc_on { pij * switch[l] } else { 0.0 };
         s.mu[l] = if prm.visc_on { -mu } else { 0.0 };
-        let across = prm.frictionless & (pi.body != pj.body);
-        s.across[l] = across;
-        s.volume[l] = prm.volume_form & (pi.material != pj.material);
-        // f_ij = W(r)/W(Δp) at h_ij: the σ_D/h^D of both cancel.
-        let f = K::f(q, D) / K::f(0.5 * (pi.dp + pj.dp) / hij, D);
-        let f2 = f * f;
-        let f4 = f2 * f2;
-        s.fn_[l] = if prm.art_n.is_some() && !across {
-            if n4 {
-                f4
-            } else {
-                f
-            }
-        } else {
-            0.0
-        };
     }
-    if let Some(n) = prm.art_n.filter(|&n| n != 4.0) {
-        for f in s.fn_.iter_mut() {
-            *f = f.powf(n);
+    match prm.art_n {
+        Some(n) => {
+            let n4 = n == 4.0;
+            for l in 0..L {
+                let pj = &pk[idx[l].min(last)];
+                // f_ij = W(r)/W(Δp) at h_ij: the σ_D/h^D of both cancel.
+                let f = K::f(s.q[l], D) / K::f(0.5 * (pi.dp + pj.dp) / s.hij[l], D);
+                let f2 = f * f;
+                let v = if n4 { f2 * f2 } else { f };
+                s.fn_[l] = if s.across[l] { 0.0 } else { v };
+            }
+            if !n4 {
+                for f in s.fn_.iter_mut() {
+                    *f = f.powf(n);
+                }
+            }
         }
+        None => s.fn_ = [0.0; L],
     }
 }
 
@@ -345,12 +367,52 @@ fn tensors<const D: usize, const CORR: bool>(
     pk: &[Packed<D>],
     binv: &[Matrix<D>],
     s: &Scalars<D>,
+    (art, frictionless, volume_form): (bool, bool, bool),
     isum: &mut ISide,
     j: &mut JSide,
 ) {
     let last = pk.len() - 1;
     let blast = binv.len().saturating_sub(1);
     let ns = sym_len(D);
+    // f_ij^n (R_i + R_j) ∇W, only with artificial stress.
+    let mut rsg = [[0.0; L]; D];
+    if art {
+        for l in 0..L {
+            let pj = &pk[idx[l].min(last)];
+            let mut rs = [0.0; 6];
+            for k in 0..ns {
+                rs[k] = pi.r[k] + pj.r[k];
+            }
+            for a in 0..D {
+                let mut z = 0.0;
+                for b in 0..D {
+                    z += rs[sym(a, b, D)] * (s.dx[b][l] * s.fac[l]);
+                }
+                rsg[a][l] = s.fn_[l] * z;
+            }
+        }
+    }
+    // The contact term of j (frictionless contact only).
+    let mut cj = [0.0; L];
+    if frictionless {
+        for l in 0..L {
+            cj[l] = pk[idx[l].min(last)].contact;
+        }
+    }
+    // The volume form's ρ_i/ρ_j, ρ_j/ρ_i, ρ_i V_j and ρ_j V_i (only across materials).
+    let (mut qi, mut qj) = ([1.0; L], [1.0; L]);
+    let (mut ri_vj, mut rj_vi) = ([0.0; L], [0.0; L]);
+    if volume_form {
+        for l in 0..L {
+            let pj = &pk[idx[l].min(last)];
+            if s.volume[l] {
+                qi[l] = pi.rho * pj.inv_rho;
+                qj[l] = pj.rho * pi.inv_rho;
+            }
+            ri_vj[l] = pi.rho * pj.vol;
+            rj_vi[l] = pj.rho * pi.vol;
+        }
+    }
     for l in 0..L {
         let jl = idx[l].min(last);
         let pj = &pk[jl];
@@ -379,35 +441,30 @@ fn tensors<const D: usize, const CORR: bool>(
         let volume = s.volume[l];
         // σ_i/ρ_i² and σ_j/ρ_j² (−max(p, 0)/ρ² I across a frictionless contact; × ρ_i/ρ_j and
         // × ρ_j/ρ_i in the volume form).
-        let qi = if volume { pi.rho * pj.inv_rho } else { 1.0 };
-        let qj = if volume { pj.rho * pi.inv_rho } else { 1.0 };
         let mut si = [0.0; 6];
         let mut sj = [0.0; 6];
-        let mut rs = [0.0; 6];
         for k in 0..ns {
             let diag = k < D;
             let ci = if diag { pi.contact } else { 0.0 };
-            let cj = if diag { pj.contact } else { 0.0 };
-            si[k] = (if across { ci } else { pi.sig[k] }) * qi;
-            sj[k] = (if across { cj } else { pj.sig[k] }) * qj;
-            rs[k] = pi.r[k] + pj.r[k];
+            let cjk = if diag { cj[l] } else { 0.0 };
+            si[k] = (if across { ci } else { pi.sig[k] }) * qi[l];
+            sj[k] = (if across { cjk } else { pj.sig[k] }) * qj[l];
         }
-        let (pij, fn_) = (s.pij[l], s.fn_[l]);
+        let pij = s.pij[l];
         let mut ti = [0.0; D];
         let mut tj = [0.0; D];
         let mut symg = [0.0; D];
         for a in 0..D {
-            let (mut x, mut y, mut z) = (0.0, 0.0, 0.0);
+            let (mut x, mut y) = (0.0, 0.0);
             for b in 0..D {
                 let k = sym(a, b, D);
                 x += si[k] * gi[b];
                 y += sj[k] * gj[b];
-                z += rs[k] * g[b];
             }
             ti[a] = x;
             tj[a] = y;
             // (−Π_ij I + f_ij^n (R_i + R_j)) ∇W.
-            symg[a] = fn_ * z - pij * g[a];
+            symg[a] = rsg[a][l] - pij * g[a];
         }
         let (mut wi, mut wj, mut dvg, mut dv2) = (0.0, 0.0, 0.0, 0.0);
         for a in 0..D {
@@ -418,7 +475,7 @@ fn tensors<const D: usize, const CORR: bool>(
             dv2 += dv[a] * dv[a];
         }
         let (drho_i, drho_j) = if volume {
-            (pi.rho * pj.vol * dvg, pj.rho * pi.vol * dvg)
+            (ri_vj[l] * dvg, rj_vi[l] * dvg)
         } else {
             (pj.m * dvg, pi.m * dvg)
         };
@@ -473,6 +530,8 @@ fn chunk<const D: usize, K: KernelShape, const CORR: bool>(
         dx: [[0.0; L]; D],
         dv: [[0.0; L]; D],
         fac: [0.0; L],
+        q: [0.0; L],
+        hij: [0.0; L],
         pij: [0.0; L],
         mu: [0.0; L],
         fn_: [0.0; L],
@@ -480,7 +539,8 @@ fn chunk<const D: usize, K: KernelShape, const CORR: bool>(
         volume: [false; L],
     };
     scalars::<D, K>(&pi, idx, pk, prm, &mut s);
-    tensors::<D, CORR>(&pi, &binv_i, idx, live, pk, binv, &s, isum, j);
+    let flags = (prm.art_n.is_some(), prm.frictionless, prm.volume_form);
+    tensors::<D, CORR>(&pi, &binv_i, idx, live, pk, binv, &s, flags, isum, j);
 }
 
 /// Particle i's visit of the pair loop ([`super::pairs::accumulate_into`]): its pairs j > i in

@@ -262,6 +262,7 @@ fn check<const D: usize, K: KernelShape>(n: usize, seed: u64) {
                             art_n,
                             frictionless: contact == BodyContact::Frictionless,
                             volume_form: interface == InterfaceForm::Volume,
+                            switches: true,
                         };
                         let mut out = Vec::new();
                         crate::sph::pairs::accumulate_into(
