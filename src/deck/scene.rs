@@ -45,6 +45,8 @@ pub const FIELDS: &[&str] = &[
     "deviatoric_stress_zz",
     "plastic_strain",
     "damage",
+    "plastic_work",
+    "temperature",
 ];
 
 /// A deck checked against everything that does not need the particles built.
@@ -132,6 +134,7 @@ pub fn build_scene(file: &Path, deck: Deck) -> Result<Scene, DeckError> {
     checks::check_artificial_stress(file, sph)?;
     checks::check_sources(file, &deck.sources, sim.dimension)?;
     checks::check_compatible_energy(file, sph, &table.materials)?;
+    checks::check_fluid_gradient(file, sph, &table.materials)?;
     let walls = super::walls::check(file, &deck.walls, sim.dimension, sph)?;
     let output_times = output_times(file, &deck.output, sim)?;
     super::validate::check_deck(file, &deck)?;
@@ -225,6 +228,7 @@ impl Scene {
                 integrate_h: s.density == crate::sim::DensityMode::Continuity,
                 interface: s.material_interface,
                 conductivity: s.conductivity,
+                gradient: s.fluid_gradient,
             },
             timestep: TimestepOptions {
                 cfl: sim.cfl,

@@ -157,6 +157,11 @@ pub struct SphSection {
     /// pair forces' work over each half kick, fluids only; default false.
     #[serde(default)]
     pub compatible_energy: bool,
+    /// The kernel gradient of the fluid loop: `kernel` (default) or `corrected`, the
+    /// symmetrised corrected gradient of Bonet & Lok (1999), with wall-ghost terms
+    /// (`sph::gradient`); fluids only.
+    #[serde(default)]
+    pub fluid_gradient: crate::sph::gradient::FluidGradient,
 }
 
 impl Default for SphSection {
@@ -174,6 +179,7 @@ impl Default for SphSection {
             body_contact: Default::default(),
             material_interface: Default::default(),
             compatible_energy: false,
+            fluid_gradient: Default::default(),
         }
     }
 }

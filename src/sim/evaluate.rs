@@ -8,6 +8,7 @@
 use super::{DensityMode, Simulation};
 use crate::sph::compatible;
 use crate::sph::equations;
+use crate::sph::gradient::{Correction, FluidGradient};
 use crate::sph::kernel::{
     CubicSpline, Kernel, KernelShape, QuinticSpline, WendlandC2, WendlandC4, WendlandC6,
 };
@@ -78,13 +79,22 @@ impl<const D: usize> Simulation<D> {
         for ph in &self.physics {
             ph.before_forces(&mut self.particles, &self.models);
         }
+        let none = Correction::none();
         match self.particles.stress.take() {
             None => {
+                // The fluid loop's corrected gradient (`sph.fluid_gradient`) from the exact list.
+                let corr = match self.options.forces.gradient {
+                    FluidGradient::Corrected => {
+                        Correction::compute::<K>(&self.particles, &self.neighbors, &wall_list)
+                    }
+                    FluidGradient::Kernel => Correction::none(),
+                };
                 equations::forces_scaled::<D, K>(
                     &mut self.particles,
                     &self.neighbors,
                     &self.options.forces,
                     &scale,
+                    &corr,
                     work.as_deref_mut(),
                 );
                 if !wall_list.is_empty() {
@@ -92,6 +102,7 @@ impl<const D: usize> Simulation<D> {
                         forces: &self.options.forces,
                         solid: &self.options.solid,
                         scale: &scale,
+                        gradient: &corr,
                     };
                     walls::add_ghost_forces::<D, K>(
                         &mut self.particles,
@@ -128,6 +139,7 @@ impl<const D: usize> Simulation<D> {
                             forces: &self.options.forces,
                             solid: &self.options.solid,
                             scale: &scale,
+                            gradient: &none,
                         },
                         &wall_list,
                         None,

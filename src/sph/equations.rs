@@ -7,6 +7,9 @@
 //! - variable smoothing length dh_i/dt = −(h_i / (D ρ_i)) dρ_i/dt (Benz 1990);
 //! - with `[sph.conductivity]`, Price's (2008) artificial conductivity in (8)
 //!   ([`super::conductivity`]).
+//! - with `sph.fluid_gradient = "corrected"`, the symmetrised corrected gradient
+//!   G_ij = ½ (L_i + L_j) ∇_i W_ij (Bonet & Lok 1999) in place of ∇_i W_ij in (7), (8) and
+//!   continuity ([`super::gradient`]).
 //!
 //! W_ij = W(r_ij, h_ij) with the symmetric h_ij = (h_i + h_j)/2 and ∇_i W_ij = W'(r_ij) x_ij / r_ij,
 //! x_ij = x_i − x_j, v_ij = v_i − v_j. Every loop gathers over the neighbours of one particle in a
@@ -14,6 +17,7 @@
 //! antisymmetric in i ↔ j, so total momentum is conserved to round-off.
 
 use super::compatible::{PairShare, PairWork};
+use super::gradient::Correction;
 use super::kernel::KernelShape;
 use super::neighbors::NeighborList;
 use super::particles::{Particles, Vector};
@@ -37,6 +41,8 @@ pub struct ForceOptions {
     pub interface: super::solid::InterfaceForm,
     /// Artificial conductivity (Price 2008), fluids only; `None` = off.
     pub conductivity: Option<super::conductivity::Conductivity>,
+    /// The kernel gradient of the fluid loop ([`super::gradient`]).
+    pub gradient: super::gradient::FluidGradient,
 }
 
 /// Summation density, equation (6). Fixed particles keep their density.
@@ -98,17 +104,21 @@ pub fn forces<const D: usize, K: KernelShape>(
     nl: &NeighborList,
     opt: &ForceOptions,
 ) {
-    forces_scaled::<D, K>(p, nl, opt, &ViscosityScale::default(), None);
+    let none = Correction::none();
+    forces_scaled::<D, K>(p, nl, opt, &ViscosityScale::default(), &none, None);
 }
 
-/// [`forces`] with Π_ij multiplied by the switches' pair factor `scale.pair(i, j)`, recording
-/// each pair's share of the work into `work` when given (compatible energy,
-/// [`super::compatible`]; its rows must be reset to the particle count).
+/// [`forces`] with Π_ij multiplied by the switches' pair factor `scale.pair(i, j)`, the pair
+/// gradient `corr.pair(i, j, ∇_i W_ij)` in momentum, energy and continuity (∇_i W_ij itself
+/// without correction, [`super::gradient`]), recording each pair's share of the work into
+/// `work` when given (compatible energy, [`super::compatible`]; its rows must be reset to the
+/// particle count).
 pub fn forces_scaled<const D: usize, K: KernelShape>(
     p: &mut Particles<D>,
     nl: &NeighborList,
     opt: &ForceOptions,
     scale: &ViscosityScale,
+    corr: &Correction<D>,
     work: Option<&mut PairWork<D>>,
 ) {
     let record = work.is_some();
@@ -146,7 +156,7 @@ pub fn forces_scaled<const D: usize, K: KernelShape>(
                     let r = r2.sqrt();
                     let hij = 0.5 * (hi + h[j]);
                     let dw_dr = K::dw_dr(r, hij, D);
-                    let grad = dx * (dw_dr / r);
+                    let grad = corr.pair(i, j, dx * (dw_dr / r));
                     if let Some(k) = &cond {
                         let rho_mean = 0.5 * (rhoi + rho[j]);
                         cond_de += m[j] * k.de(e[i] - e[j], pr[i] - pr[j], rho_mean, dw_dr);

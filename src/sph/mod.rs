@@ -3,6 +3,7 @@ pub mod compatible;
 pub mod conductivity;
 pub mod equations;
 pub mod fracture;
+pub mod gradient;
 pub mod integrator;
 pub mod kernel;
 pub mod neighbors;

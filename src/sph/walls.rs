@@ -26,12 +26,14 @@
 //! back (position and normal velocity, [`reflect`]), so that this holds.
 //!
 //! Limits: each wall mirrors the matter alone, so at the corner of two walls the doubly
-//! mirrored ghosts are missing (a 90° corner is then a little leaky); the kernel-gradient
-//! correction and Monaghan's artificial stress have no ghost terms, and the deck refuses them
-//! with walls.
+//! mirrored ghosts are missing (a 90° corner is then a little leaky); the solid loop's
+//! kernel-gradient correction and Monaghan's artificial stress have no ghost terms, and the deck
+//! refuses them with walls (the fluid loop's corrected gradient has them,
+//! [`super::gradient`]).
 
 use super::compatible::{PairShare, PairWork};
 use super::equations::ForceOptions;
+use super::gradient::Correction;
 use super::kernel::KernelShape;
 use super::neighbors::NeighborList;
 use super::particles::{Particles, Vector};
@@ -199,6 +201,42 @@ pub fn add_ghost_density<const D: usize, K: KernelShape>(
     }
 }
 
+/// Adds the ghosts' terms −V_j ∇_i W_ij′ ⊗ x_ij′ to the moment matrices M_i of the corrected
+/// gradient ([`super::gradient`]; `m` in slot order).
+pub fn add_ghost_moments<const D: usize, K: KernelShape>(
+    p: &Particles<D>,
+    nl: &NeighborList,
+    walls: &Walls,
+    m: &mut [Matrix<D>],
+) {
+    for plane in planes::<D>(walls) {
+        let idx = near(p, &plane);
+        let add: Vec<Matrix<D>> = {
+            let (x, mass, rho, h) = (&p.x, &p.m, &p.rho, &p.h);
+            idx.par_iter()
+                .map(|&i| {
+                    let mut mi = Matrix::<D>::zeros();
+                    for j in sources(i, nl) {
+                        let dx = x[i] - plane.image(&x[j]);
+                        let r2 = dx.norm_squared();
+                        let hij = 0.5 * (h[i] + h[j]);
+                        if r2 == 0.0 || r2 >= 4.0 * hij * hij {
+                            continue;
+                        }
+                        let r = r2.sqrt();
+                        let grad = dx * (K::dw_dr(r, hij, D) / r);
+                        mi -= grad * dx.transpose() * (mass[j] / rho[j]);
+                    }
+                    mi
+                })
+                .collect()
+        };
+        for (&i, a) in idx.iter().zip(add) {
+            m[i] += a;
+        }
+    }
+}
+
 /// One particle's ghost sums.
 #[derive(Clone)]
 struct GhostSums<const D: usize> {
@@ -221,7 +259,7 @@ pub fn add_ghost_forces<const D: usize, K: KernelShape>(
     p: &mut Particles<D>,
     st: Option<&mut StressFields<D>>,
     nl: &NeighborList,
-    g: &GhostOptions<'_>,
+    g: &GhostOptions<'_, D>,
     walls: &Walls,
     work: Option<&mut PairWork<D>>,
 ) {
@@ -232,6 +270,7 @@ pub fn add_ghost_forces<const D: usize, K: KernelShape>(
         opt,
         solid: g.solid,
         scale: g.scale,
+        gradient: g.gradient,
         record: work.is_some(),
     };
     for (k, plane) in planes::<D>(walls).iter().enumerate() {
@@ -275,20 +314,23 @@ fn sigma_over_rho2<const D: usize>(
 }
 
 /// The options of a ghost pass ([`add_ghost_forces`]): those of the pair loops.
-pub struct GhostOptions<'a> {
+pub struct GhostOptions<'a, const D: usize> {
     /// Viscosity, conductivity, variable h, interface form.
     pub forces: &'a ForceOptions,
     /// Body contact of solids.
     pub solid: &'a SolidOptions,
     /// The viscosity switches' factors of this evaluation.
     pub scale: &'a ViscosityScale,
+    /// The fluid loop's gradient correction of this evaluation ([`super::gradient`]).
+    pub gradient: &'a Correction<D>,
 }
 
 /// The options of a ghost pass, with whether it records the pairs' work.
-struct GhostCtx<'a> {
+struct GhostCtx<'a, const D: usize> {
     opt: &'a ForceOptions,
     solid: &'a SolidOptions,
     scale: &'a ViscosityScale,
+    gradient: &'a Correction<D>,
     /// Record the pairs' shares of the work (compatible energy).
     record: bool,
 }
@@ -298,7 +340,7 @@ fn ghost_sums<const D: usize, K: KernelShape>(
     p: &Particles<D>,
     st: Option<&StressFields<D>>,
     nl: &NeighborList,
-    ctx: &GhostCtx<'_>,
+    ctx: &GhostCtx<'_, D>,
     plane: &Plane<D>,
     i: usize,
     kind: u8,
@@ -307,6 +349,7 @@ fn ghost_sums<const D: usize, K: KernelShape>(
         opt,
         solid,
         scale,
+        gradient,
         record,
     } = *ctx;
     let mut s = GhostSums {
@@ -335,7 +378,7 @@ fn ghost_sums<const D: usize, K: KernelShape>(
             continue;
         }
         let r = r2.sqrt();
-        let grad = dx * (K::dw_dr(r, hij, D) / r);
+        let grad = gradient.ghost_pair(i, j, &plane.reflect, dx * (K::dw_dr(r, hij, D) / r));
         let dv = vi - plane.ghost_velocity(&p.v[j]);
         let across = frictionless && p.body[i] != p.body[j];
         let (mut sig_ii, mut sig_g) = if across {

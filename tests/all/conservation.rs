@@ -30,6 +30,7 @@ fn momentum_rate<const D: usize, K: breakup::sph::kernel::KernelShape>() -> (f64
         integrate_h: false,
         interface: Default::default(),
         conductivity: None,
+        gradient: Default::default(),
     };
     forces::<D, K>(&mut p, &nl, &opt);
     let mut total = Vector::<D>::zeros();
@@ -141,6 +142,7 @@ fn solid_forces_conserve_momentum_and_energy_with_correction_and_contact() {
                 integrate_h: false,
                 interface,
                 conductivity: None,
+                gradient: Default::default(),
             };
             let solid = SolidOptions {
                 corrected_gradient: corrected,
@@ -207,6 +209,7 @@ fn solid_energy_rate_is_p_dv_work_in_both_interface_forms() {
             integrate_h: false,
             interface,
             conductivity: None,
+            gradient: Default::default(),
         };
         let solid = SolidOptions {
             corrected_gradient: false,

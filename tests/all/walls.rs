@@ -1,6 +1,9 @@
 //! `[[walls]]`: a free-slip wall of mirror ghosts gives the run of the mirror-symmetric problem
 //! with a mirror body (to round-off of the summation order), conserves energy like it, and
-//! reflects; a no-slip wall holds the tangential velocity at the wall.
+//! reflects; a no-slip wall holds the tangential velocity at the wall. The fluid loop's
+//! corrected gradient has the ghosts' terms (the wall is still the mirror body with it). The
+//! heat datasets of a solid with strength (`temperature`, `plastic_work`) are written to the
+//! snapshots and named in the XDMF.
 use breakup::deck;
 use breakup::sim::Simulation;
 use std::path::Path;
@@ -72,6 +75,7 @@ end_time = 1.0
 [sph]
 density = "DENSITY"
 variable_h = VARH
+fluid_gradient = "GRADIENT"
 [materials.gas]
 base = "ideal_gas"
 eos = { gamma = 1.6666666666666667 }
@@ -100,8 +104,15 @@ normal = [1.0]
 
 #[test]
 fn free_slip_wall_is_the_mirror_body_in_1d_gas() {
-    for (density, varh) in [("continuity", "false"), ("summation", "true")] {
-        let head = NOH_HEAD.replace("DENSITY", density).replace("VARH", varh);
+    for (density, varh, gradient) in [
+        ("continuity", "false", "kernel"),
+        ("summation", "true", "kernel"),
+        ("summation", "false", "corrected"),
+    ] {
+        let head = NOH_HEAD
+            .replace("DENSITY", density)
+            .replace("VARH", varh)
+            .replace("GRADIENT", gradient);
         let mirror = run::<1>(&format!("{head}{NOH_MIRROR}"), 200);
         let wall = run::<1>(&format!("{head}{NOH_WALL}"), 200);
         println!("{density}: t = {:.4}", wall.time);
@@ -178,4 +189,50 @@ fn no_slip_wall_holds_the_tangential_velocity() {
     println!("bottom-row tangential speed: free slip {free:.2} m/s, no slip {stick:.2} m/s");
     assert!((free - 100.0).abs() < 5.0, "free slip: {free}");
     assert!(stick < 0.8 * free, "no slip: {stick} vs free {free}");
+}
+
+/// The 2D copper Taylor bar (Johnson–Cook, Taylor–Quinney heating) at a coarse spacing for
+/// 10 µs: every snapshot holds `plastic_work` and `temperature`, the XDMF names them, and the
+/// temperature is T_room + β W_p/c_p (the material's heat source) where the foot has yielded.
+#[test]
+fn snapshots_hold_temperature_and_plastic_work() {
+    let path = Path::new("validation/taylor_bar/copper_jc_2d.toml");
+    let text = include_str!("../../validation/taylor_bar/copper_jc_2d.toml");
+    let mut value = deck::parse_value(path, text).unwrap_or_else(|e| panic!("{e}"));
+    for (key, v) in [
+        ("bodies[0].spacing", "0.8 mm"),
+        ("simulation.end_time", "10 us"),
+    ] {
+        deck::set_key(&mut value, key, toml::Value::from(v)).unwrap();
+    }
+    let dir = std::env::temp_dir().join(format!("breakup_heat_fields_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("heat.toml");
+    std::fs::write(&file, toml::to_string(&value).unwrap()).unwrap();
+    let opts = breakup::driver::RunOptions {
+        out_dir: Some(dir.join("run")),
+        write_outputs: true,
+        progress: false,
+        ..Default::default()
+    };
+    breakup::driver::run_deck(&file, &opts).unwrap_or_else(|e| panic!("{e}"));
+    let snaps = breakup::io::snapshot::read_snapshots(&dir.join("run/snapshots.h5")).unwrap();
+    let xdmf = std::fs::read_to_string(dir.join("run/snapshots.xdmf")).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(xdmf.contains("temperature") && xdmf.contains("plastic_work"));
+    let last = snaps.frames.last().expect("a snapshot");
+    let get = |name: &str| match last.field(name) {
+        Some(breakup::io::snapshot::FieldData::F64 { data, .. }) => data.clone(),
+        other => panic!("{name}: {other:?}"),
+    };
+    let (t, wp) = (get("temperature"), get("plastic_work"));
+    let wp_max = wp.iter().copied().fold(0.0, f64::max);
+    let t_max = t.iter().copied().fold(0.0, f64::max);
+    // copper_ofhc: c_p = 385 J/(kg K); the deck's β = 0.9.
+    let want = 293.0 + 0.9 * wp_max / 385.0;
+    println!("peak W_p {wp_max:.4e} J/kg, peak T {t_max:.2} K (β W_p/c_p: {want:.2} K)");
+    assert!(wp.iter().all(|w| w.is_finite() && *w >= 0.0));
+    assert!(wp_max > 0.0);
+    assert!(t.iter().all(|x| x.is_finite() && *x >= 293.0));
+    assert!((t_max - want).abs() < 1.0, "{t_max} vs {want}");
 }

@@ -184,3 +184,27 @@ pub(super) fn check_compatible_energy(
     }
     Ok(())
 }
+
+/// `sph.fluid_gradient = "corrected"` is the fluid loop's (`sph::gradient`): a material with
+/// strength refuses it (solids have `sph.corrected_gradient`).
+pub(super) fn check_fluid_gradient(
+    file: &Path,
+    sph: &Sph,
+    materials: &[Material],
+) -> Result<(), DeckError> {
+    if sph.fluid_gradient == crate::sph::gradient::FluidGradient::Corrected {
+        if let Some(m) = materials.iter().find(|m| m.strength.is_some()) {
+            return Err(err(
+                file,
+                "sph.fluid_gradient",
+                "\"kernel\" in a scene with strength (the corrected gradient is the fluid \
+                 loop's; solids have sph.corrected_gradient)",
+                format!(
+                    "\"corrected\", with material {:?} that has strength",
+                    m.name
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
