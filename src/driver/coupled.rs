@@ -25,13 +25,27 @@ pub(super) fn run_frame<const D: usize>(
     rho0: &[f64],
 ) -> Frame {
     let Some(h) = hybrid else {
-        return frame(&sim.particles, sim.time, sim.step, fields, rho0);
+        return frame(
+            &sim.particles,
+            sim.time,
+            sim.step,
+            fields,
+            rho0,
+            sim.strength_table(),
+        );
     };
     let mut f = if h.state.frozen.is_empty() && !h.freezes() {
-        frame(&sim.particles, sim.time, sim.step, fields, rho0)
+        frame(
+            &sim.particles,
+            sim.time,
+            sim.step,
+            fields,
+            rho0,
+            sim.strength_table(),
+        )
     } else {
         let (all, tag) = h.all_particles(sim);
-        let mut f = frame(&all, sim.time, sim.step, fields, rho0);
+        let mut f = frame(&all, sim.time, sim.step, fields, rho0, sim.strength_table());
         let mut order: Vec<usize> = (0..all.len()).collect();
         order.sort_by_key(|&i| all.id[i]);
         f.fields.push((

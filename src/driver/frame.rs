@@ -1,23 +1,27 @@
 //! One snapshot frame of the particles, in id order, with the datasets the deck asks for.
 
 use crate::io::snapshot::{FieldData, Frame};
+use crate::material::strength::StrengthParams;
 use crate::sph::Particles;
 
 /// One snapshot of the particles, in id order. `rho0[k]` is the reference density of material
 /// `k`, for the `fragment` dataset (friends-of-friends ids, [`crate::coupling::fragments`]),
-/// which every snapshot holds whatever `fields` lists.
+/// which every snapshot holds whatever `fields` lists; `strength[k]` its strength constants
+/// (empty without strength), for the `temperature` dataset.
 pub fn frame<const D: usize>(
     p: &Particles<D>,
     time: f64,
     step: u64,
     fields: Option<&[String]>,
     rho0: &[f64],
+    strength: &[Option<StrengthParams>],
 ) -> Frame {
     let mut order: Vec<usize> = (0..p.len()).collect();
     order.sort_by_key(|&i| p.id[i]);
     let want = |name: &str| fields.is_none_or(|f| f.iter().any(|x| x == name));
     let mut out = particle_fields(p, &order, &want);
     out.extend(stress_fields(p, &order, &want));
+    out.extend(heat_fields(p, &order, &want, strength));
     // Boundary particles (fixed: they move with a rigid body and stand for its matter) are
     // flagged, so that the debris report leaves their mass to the body.
     if p.fixed.iter().any(|&f| f) {
@@ -123,6 +127,41 @@ fn stress_fields<const D: usize>(
     }
     if want("damage") {
         out.push(("damage".into(), scalar(&st.damage)));
+    }
+    out
+}
+
+/// Where the heat goes, with strength only: `plastic_work` W_p (J/kg, the specific plastic work
+/// Σ Y Δε_p/ρ of the radial return, [`crate::sph::stress`]) and `temperature` (K), the
+/// temperature the Johnson–Cook softening reads ([`StrengthParams::temperature`]: T_room + e/c_p,
+/// or T_room + β W_p/c_p with Taylor–Quinney heating); NaN where the particle's material has no
+/// specific heat (a fluid, or strength without `specific_heat`).
+fn heat_fields<const D: usize>(
+    p: &Particles<D>,
+    order: &[usize],
+    want: &dyn Fn(&str) -> bool,
+    strength: &[Option<StrengthParams>],
+) -> Vec<(String, FieldData)> {
+    let mut out = Vec::new();
+    let Some(st) = &p.stress else {
+        return out;
+    };
+    if want("plastic_work") {
+        let wp = order.iter().map(|&i| st.plastic_work[i]).collect();
+        out.push(("plastic_work".into(), FieldData::scalar(wp)));
+    }
+    if want("temperature") {
+        let t = order
+            .iter()
+            .map(|&i| {
+                strength
+                    .get(p.material[i] as usize)
+                    .and_then(|s| s.as_ref())
+                    .and_then(|s| s.temperature(p.e[i], st.plastic_work[i]))
+                    .unwrap_or(f64::NAN)
+            })
+            .collect();
+        out.push(("temperature".into(), FieldData::scalar(t)));
     }
     out
 }

@@ -6,7 +6,9 @@
 //! the plastic work (`"plastic_work"`, Taylor & Quinney 1934).
 //!
 //! Reported per run: the final length and foot radius (half-width in 2D) as lattice extents
-//! ([`super::taylor_bar`]), the 3D length beside the benchmark's 21.4 mm (a bilinear copper, so
+//! ([`super::taylor_bar`]), a foot measure less tied to Δx ([`foot_mass_radius`]: the radius of
+//! the uniform disc, or the half-width of the uniform strip in 2D, with the bottom layer's mass
+//! second moment), the 3D length beside the benchmark's 21.4 mm (a bilinear copper, so
 //! a comparison, not a check), and the peak temperature of the rod both ways:
 //! T_e = T_room + e/c_p and T_W = T_room + β W_p/c_p (W_p is accumulated in either mode), and
 //! the plastic work Σ m W_p as a fraction of the initial kinetic energy. Each row checks that the
@@ -32,6 +34,28 @@ const R0: f64 = 0.0032;
 const T_MELT: f64 = 1356.0;
 /// The two temperature sources, labelled as in the resolution column.
 const MODES: [(&str, &str); 2] = [("e", "internal_energy"), ("tq", "plastic_work")];
+
+/// The foot from the mass of the bottom layer (the particles of body 0 within Δx of its lowest
+/// one): √(2 Σ m r²/Σ m) in 3D (a uniform disc of radius R has ⟨r²⟩ = R²/2) and √(3 Σ m x²/Σ m)
+/// in 2D (a uniform strip of half-width a has ⟨x²⟩ = a²/3), r and x from the rod's axis.
+fn foot_mass_radius<const D: usize>(sim: &Simulation<D>, dx: f64) -> f64 {
+    let p = &sim.particles;
+    let axis = D - 1;
+    let rod: Vec<usize> = (0..p.len()).filter(|&i| p.body[i] == 0).collect();
+    let bottom = rod
+        .iter()
+        .map(|&i| p.x[i][axis])
+        .fold(f64::INFINITY, f64::min);
+    let (m, m_r2) =
+        rod.iter()
+            .filter(|&&i| p.x[i][axis] - bottom < dx)
+            .fold((0.0, 0.0), |(m, mr2), &i| {
+                let r2: f64 = (0..axis).map(|k| p.x[i][k].powi(2)).sum();
+                (m + p.m[i], mr2 + p.m[i] * r2)
+            });
+    let shape = if D == 3 { 2.0 } else { 3.0 };
+    (shape * m_r2 / m.max(f64::MIN_POSITIVE)).sqrt()
+}
 
 /// Peak temperatures of body 0 (K): from all the internal energy and from β W_p, with β of the
 /// deck's `taylor_quinney` (0.9).
@@ -100,6 +124,7 @@ fn run_one<const D: usize>(
     let ke0 = kinetic_energy(&sim);
     let wall = advance(&mut sim, scene.end_time())?;
     let (length, foot) = rod_shape(&sim, dx);
+    let foot_m = foot_mass_radius(&sim, dx);
     let (t_e, t_w) = peak_temperatures(&sim, 0.9);
     let rb = RowBuilder {
         case,
@@ -111,6 +136,12 @@ fn run_one<const D: usize>(
     let mut rows = vec![
         rb.row("final_length_mm", length * 1e3, inf, length < L0),
         rb.row("foot_radius_mm", foot * 1e3, inf, foot > R0),
+        rb.row(
+            "foot_radius_mass_weighted_mm",
+            foot_m * 1e3,
+            inf,
+            foot_m > R0,
+        ),
     ];
     if D == 3 {
         let err = (length - FINAL_LENGTH) / FINAL_LENGTH;
