@@ -206,6 +206,7 @@ fn check<const D: usize, K: KernelShape>(n: usize, seed: u64) {
                         integrate_h: false,
                         interface,
                         conductivity: None,
+                        gradient: Default::default(),
                     };
                     let solid = SolidOptions {
                         corrected_gradient: corrected,
