@@ -8,7 +8,7 @@
 //! Δx). The title also gives q, the slope against wall time (e ∝ t^−q), which is what a user
 //! pays for accuracy. An order is stated only for a metric that is an error, i.e. whose
 //! tolerance is an upper bound (every row passes exactly when value ≤ tolerance), with at least
-//! two positive values; other metrics (a reported length, a count bounded from below) are drawn
+//! two positive values at labels that name a resolution (`n=…`, `dx=…`); other metrics (a reported length, a count bounded from below) are drawn
 //! without one. Values ≤ 0 cannot be drawn on a log axis and are counted in the title.
 
 use super::Row;
@@ -59,6 +59,13 @@ fn sub_case(resolution: &str) -> &str {
     resolution.rfind('/').map_or("", |k| &resolution[..k])
 }
 
+/// Whether a label names a resolution (`n=400`, `dx=10.0um`, `al2024_1kmps/n=200`): its part
+/// after the sub-case holds a `=`. Other labels (`one body`, `12 links`) are variants of a
+/// case, not a refinement, and get no order.
+fn is_resolution(label: &str) -> bool {
+    label.rsplit('/').next().is_some_and(|l| l.contains('='))
+}
+
 /// The curves of one case, one per (sub-case, metric) in the order they first appear.
 pub fn curves(case: &str, rows: &[Row]) -> Vec<Curve> {
     let mine: Vec<&Row> = rows.iter().filter(|r| r.case == case).collect();
@@ -93,7 +100,8 @@ pub fn curves(case: &str, rows: &[Row]) -> Vec<Curve> {
             // Δx of point k relative to the finest: 2^(n−1−k).
             let dx: Vec<f64> = (0..n).map(|k| ((n - 1 - k) as f64).exp2()).collect();
             let positive = points.iter().all(|p| p.2 > 0.0 && p.1 > 0.0);
-            let (order_dx, order_time) = if is_error && n >= 2 && positive {
+            let refined = points.iter().all(|p| is_resolution(&p.0));
+            let (order_dx, order_time) = if is_error && n >= 2 && positive && refined {
                 let le: Vec<f64> = points.iter().map(|p| p.2.ln()).collect();
                 let lt: Vec<f64> = points.iter().map(|p| p.1.ln()).collect();
                 let ldx: Vec<f64> = dx.iter().map(|d| d.ln()).collect();
@@ -159,7 +167,7 @@ pub fn write_plots(dir: &Path, rows: &[Row]) -> Result<Vec<PathBuf>, PlotError> 
             };
             index += &format!(
                 "| {case} | {} | {} | {last:.3e} | {tol} | {} | {} |\n",
-                c.metric,
+                c.metric.replace('|', "\\|"),
                 c.points.len(),
                 fmt(c.order_dx),
                 fmt(c.order_time)
@@ -234,7 +242,8 @@ fn log_ticks(r: &std::ops::Range<f64>) -> Vec<f64> {
 fn figure(path: &Path, case: &str, cs: &[Curve]) -> Result<(), String> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let (cols, nrows) = grid(cs.len());
-    let size = (520 * cols as u32, 60 + 380 * nrows as u32);
+    // At least 780 px wide, so that a one-panel figure keeps its whole title.
+    let size = ((520 * cols as u32).max(780), 60 + 380 * nrows as u32);
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(&x))?;
     let root = root
@@ -264,7 +273,11 @@ fn panel(area: &Area<'_>, c: &Curve) -> Result<(), String> {
     let order = match (c.order_dx, c.order_time) {
         (Some(p), Some(q)) => format!("order p = {p:.2} in Δx, q = {q:.2} in time"),
         _ if !c.is_error => "not an error: no order".to_string(),
-        _ => "one point: no order".to_string(),
+        _ if c.points.len() < 2 => "one point: no order".to_string(),
+        _ if !c.points.iter().all(|p| is_resolution(&p.0)) => {
+            "variants, not a refinement: no order".to_string()
+        }
+        _ => "no order".to_string(),
     };
     let hidden = if hidden > 0 {
         format!(", {hidden} value(s) ≤ 0 not drawn")
@@ -339,10 +352,10 @@ mod tests {
     fn the_order_is_the_slope_over_halvings_of_the_spacing() {
         // e = Δx²: 16, 4, 1 at Δx = 4, 2, 1; wall time 1, 8, 64 (t ∝ Δx⁻³ in 3D).
         let rows = vec![
-            row("err", "4", 1.0, 16e-3, 1.0),
-            row("err", "2", 8.0, 4e-3, 1.0),
-            row("err", "1", 64.0, 1e-3, 1.0),
-            row("count", "4", 1.0, 5.0, 1.0),
+            row("err", "n=4", 1.0, 16e-3, 1.0),
+            row("err", "n=2", 8.0, 4e-3, 1.0),
+            row("err", "n=1", 64.0, 1e-3, 1.0),
+            row("count", "n=4", 1.0, 5.0, 1.0),
         ];
         let cs = curves("c", &rows);
         assert_eq!(cs.len(), 2);
@@ -375,8 +388,8 @@ mod tests {
     fn figures_and_index_are_written() {
         let dir = std::env::temp_dir().join(format!("breakup_plot_{}", std::process::id()));
         let rows = vec![
-            row("err", "4", 0.5, 2e-2, 3e-2),
-            row("err", "2", 2.0, 1e-2, 3e-2),
+            row("err", "n=4", 0.5, 2e-2, 3e-2),
+            row("err", "n=2", 2.0, 1e-2, 3e-2),
             row("zero", "4", 0.5, 0.0, 1.0),
         ];
         let files = write_plots(&dir, &rows).unwrap();
@@ -401,5 +414,17 @@ mod tests {
         assert_eq!(t.len(), 5);
         assert!(t.iter().all(|v| (20.0..=22.0).contains(v)), "{t:?}");
         assert!(t.windows(2).all(|w| w[0] <= w[1]), "{t:?}");
+    }
+
+    #[test]
+    fn variants_are_not_resolutions() {
+        // Two variants of a case (not a refinement) give no order, however their errors fall.
+        let rows = vec![
+            row("err", "one body", 1.0, 4e-3, 1e-2),
+            row("err", "12 links", 4.0, 1e-3, 1e-2),
+        ];
+        let cs = curves("c", &rows);
+        assert!(cs[0].is_error && cs[0].order_dx.is_none() && cs[0].order_time.is_none());
+        assert!(is_resolution("al2024_1kmps/n=200") && !is_resolution("ramp 1N/step"));
     }
 }
