@@ -24,17 +24,7 @@ pub(super) fn run_frame<const D: usize>(
     fields: Option<&[String]>,
     rho0: &[f64],
 ) -> Frame {
-    let Some(h) = hybrid else {
-        return frame(
-            &sim.particles,
-            sim.time,
-            sim.step,
-            fields,
-            rho0,
-            sim.strength_table(),
-        );
-    };
-    let mut f = if h.state.frozen.is_empty() && !h.freezes() {
+    let sph_only = || {
         frame(
             &sim.particles,
             sim.time,
@@ -43,6 +33,12 @@ pub(super) fn run_frame<const D: usize>(
             rho0,
             sim.strength_table(),
         )
+    };
+    let Some(h) = hybrid else {
+        return sph_only();
+    };
+    let mut f = if h.state.frozen.is_empty() && !h.freezes() {
+        sph_only()
     } else {
         let (all, tag) = h.all_particles(sim);
         let mut f = frame(&all, sim.time, sim.step, fields, rho0, sim.strength_table());

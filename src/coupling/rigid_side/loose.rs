@@ -91,18 +91,8 @@ impl<const D: usize> RigidSide<D> {
         if loose.is_empty() {
             return false;
         }
-        let x: Vec<Point3<f64>> = loose.iter().map(|&i| pad(&p.x[i]).into()).collect();
-        let v: Vec<Vector3<f64>> = loose.iter().map(|&i| pad(&p.v[i])).collect();
-        let h: Vec<f64> = loose.iter().map(|&i| p.h[i]).collect();
-        let id: Vec<u64> = loose.iter().map(|&i| p.id[i]).collect();
-        let tag = vec![0u32; loose.len()];
-        let cand = Candidates {
-            x: &x,
-            v: &v,
-            h: &h,
-            id: &id,
-            tag: &tag,
-        };
+        let set = super::waking::CandidateSet::of(p, loose);
+        let cand = set.view();
         let pose = Isometry3::from_parts(
             Translation3::from(fit.com.coords),
             UnitQuaternion::identity(),

@@ -45,18 +45,8 @@ impl<const D: usize> RigidSide<D> {
         };
         let p = &sim.particles;
         let active: Vec<usize> = (0..p.len()).filter(|&i| !p.fixed[i]).collect();
-        let x: Vec<Point3<f64>> = active.iter().map(|&i| pad(&p.x[i]).into()).collect();
-        let v: Vec<Vector3<f64>> = active.iter().map(|&i| pad(&p.v[i])).collect();
-        let h: Vec<f64> = active.iter().map(|&i| p.h[i]).collect();
-        let id: Vec<u64> = active.iter().map(|&i| p.id[i]).collect();
-        let tag = vec![0u32; active.len()];
-        let cand = Candidates {
-            x: &x,
-            v: &v,
-            h: &h,
-            id: &id,
-            tag: &tag,
-        };
+        let set = CandidateSet::of(p, &active);
+        let cand = set.view();
         let frozen_body: BTreeMap<usize, usize> = self
             .state
             .frozen
@@ -329,5 +319,38 @@ impl<const D: usize> ActiveGrid<D> {
                 .get(&key)
                 .is_some_and(|pts| pts.iter().any(|y| (y - x).norm() <= r))
         })
+    }
+}
+
+/// The wake rule's candidates (positions and velocities padded to 3D, h, ids, and a zero tag:
+/// no particle here is a component's own woken matter) of the particles `idx`, owned, so that
+/// [`CandidateSet::view`] lends them to [`crate::coupling::wake::predict`].
+pub(super) struct CandidateSet {
+    x: Vec<Point3<f64>>,
+    v: Vec<Vector3<f64>>,
+    h: Vec<f64>,
+    id: Vec<u64>,
+    tag: Vec<u32>,
+}
+
+impl CandidateSet {
+    pub(super) fn of<const D: usize>(p: &Particles<D>, idx: &[usize]) -> Self {
+        Self {
+            x: idx.iter().map(|&i| pad(&p.x[i]).into()).collect(),
+            v: idx.iter().map(|&i| pad(&p.v[i])).collect(),
+            h: idx.iter().map(|&i| p.h[i]).collect(),
+            id: idx.iter().map(|&i| p.id[i]).collect(),
+            tag: vec![0; idx.len()],
+        }
+    }
+
+    pub(super) fn view(&self) -> Candidates<'_> {
+        Candidates {
+            x: &self.x,
+            v: &self.v,
+            h: &self.h,
+            id: &self.id,
+            tag: &self.tag,
+        }
     }
 }
